@@ -1,0 +1,8 @@
+/* bool for the freestanding core (see stdint.h in this folder). */
+#ifndef RC_FREESTANDING_STDBOOL_H
+#define RC_FREESTANDING_STDBOOL_H
+#define bool _Bool
+#define true 1
+#define false 0
+#define __bool_true_false_are_defined 1
+#endif

@@ -1,0 +1,42 @@
+/* ringclimb firmware core — the serial console: line editing and human commands.
+ *
+ * Bytes go in through rc_console_feed; every complete non-empty line produces exactly one reply
+ * line through the write callback.  Printable ASCII is collected, backspace/DEL erase, CR or LF
+ * (or CRLF) end a line, tab counts as a space.  Lines longer than RC_CONSOLE_LINE_MAX and lines
+ * containing other control bytes are answered with an error and otherwise ignored.
+ * Legs are numbered 1..6 and sensors 1..3 in console text.
+ */
+#ifndef RC_CONSOLE_H
+#define RC_CONSOLE_H
+
+#include "rc_robot.h"
+#include "rc_text.h"
+
+#define RC_CONSOLE_LINE_MAX 120
+#define RC_CONSOLE_ARGS_MAX 8
+
+typedef void (*rc_console_write_fn)(void *ctx, const char *data, size_t len);
+
+typedef struct {
+    char line[RC_CONSOLE_LINE_MAX + 1];
+    size_t len;
+    bool overflow;   /* the current line exceeded RC_CONSOLE_LINE_MAX */
+    bool bad_char;   /* the current line contained a control byte */
+    bool after_cr;   /* swallow the LF of a CRLF */
+    const char *eol; /* "\n" or "\r\n" */
+    const rc_robot_t *robot;
+    rc_console_write_fn write;
+    void *write_ctx;
+    uint32_t lines_ok;
+    uint32_t lines_rejected;
+} rc_console_t;
+
+void rc_console_init(rc_console_t *con, const rc_robot_t *robot, rc_console_write_fn write,
+                     void *write_ctx, const char *eol);
+
+void rc_console_feed(rc_console_t *con, const uint8_t *data, size_t len);
+
+/* Execute one complete line (no terminator) and write its reply. */
+void rc_console_line(rc_console_t *con, const char *line);
+
+#endif

@@ -1,0 +1,169 @@
+/* ringclimb firmware core — fixed-point arithmetic (see rc_fixed.h). */
+#include "rc_fixed.h"
+
+uint32_t rc_isqrt64_floor(uint64_t x)
+{
+    /* Digit-by-digit (base 4) square root: 32 iterations, no division. */
+    uint64_t rem = x;
+    uint64_t root = 0;
+    uint64_t bit = (uint64_t)1 << 62;
+    while (bit > rem && bit != 0u) {
+        bit >>= 2;
+    }
+    while (bit != 0u) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return (uint32_t)root;
+}
+
+uint32_t rc_isqrt64(uint64_t x)
+{
+    uint32_t r = rc_isqrt64_floor(x);
+    /* sqrt(x) >= r + 0.5  <=>  x >= r^2 + r + 0.25  <=>  x > r^2 + r (integers). */
+    uint64_t r2 = (uint64_t)r * r;
+    if (x - r2 > (uint64_t)r) {
+        if (r == UINT32_MAX) {
+            return UINT32_MAX;
+        }
+        r += 1u;
+    }
+    return r;
+}
+
+int64_t rc_div_round(int64_t num, int64_t den)
+{
+    bool neg = (num < 0) != (den < 0);
+    uint64_t n = num < 0 ? (uint64_t)0 - (uint64_t)num : (uint64_t)num;
+    uint64_t d = den < 0 ? (uint64_t)0 - (uint64_t)den : (uint64_t)den;
+    uint64_t q = n / d;
+    uint64_t r = n - q * d;
+    if (r >= d - r) { /* r >= d/2, ties away from zero */
+        q += 1u;
+    }
+    return neg ? -(int64_t)q : (int64_t)q;
+}
+
+int64_t rc_shr_round(int64_t x, unsigned s)
+{
+    uint64_t half = (uint64_t)1 << (s - 1u);
+    if (x >= 0) {
+        return (int64_t)(((uint64_t)x + half) >> s);
+    }
+    return -(int64_t)(((uint64_t)0 - (uint64_t)x + half) >> s);
+}
+
+int32_t rc_sat32(int64_t x)
+{
+    if (x > INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (x < INT32_MIN) {
+        return INT32_MIN;
+    }
+    return (int32_t)x;
+}
+
+int64_t rc_mul64x32_shr(int64_t a, int32_t b, unsigned s)
+{
+    /* Work on magnitudes, exact 96-bit product as hi*2^32 + lo, then round and shift. */
+    bool neg = (a < 0) != (b < 0);
+    uint64_t ua = a < 0 ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
+    uint64_t ub = b < 0 ? (uint64_t)0 - (uint64_t)(int64_t)b : (uint64_t)(int64_t)b;
+    uint64_t lo = (ua & 0xFFFFFFFFu) * ub;           /* < 2^64 */
+    uint64_t hi = (ua >> 32) * ub;                    /* < 2^63 */
+    /* add the rounding half 2^(s-1) */
+    uint64_t half_lo = s <= 32u ? ((uint64_t)1 << (s - 1u)) : 0u;
+    uint64_t half_hi = s > 32u ? ((uint64_t)1 << (s - 33u)) : 0u;
+    uint64_t lo2 = lo + half_lo;
+    hi += half_hi + (lo2 < lo ? ((uint64_t)1 << 32) : 0u);
+    hi += lo2 >> 32;
+    lo2 &= 0xFFFFFFFFu;
+    /* value = hi * 2^32 + lo2 */
+    uint64_t q;
+    if (s >= 32u) {
+        q = hi >> (s - 32u);
+    } else {
+        q = (hi << (32u - s)) | (lo2 >> s);
+    }
+    return neg ? -(int64_t)q : (int64_t)q;
+}
+
+#define RC_UDEG_TURN 360000000LL
+
+uint32_t rc_udeg_to_bam(int64_t angle_udeg)
+{
+    int64_t m = angle_udeg % RC_UDEG_TURN;
+    if (m < 0) {
+        m += RC_UDEG_TURN;
+    }
+    /* m < 3.6e8 < 2^29, so m * 2^32 < 2^61. */
+    uint64_t bam = ((uint64_t)m * ((uint64_t)1 << 32) + (uint64_t)(RC_UDEG_TURN / 2)) /
+                   (uint64_t)RC_UDEG_TURN;
+    return (uint32_t)(bam & 0xFFFFFFFFu); /* 2^32 wraps to 0 */
+}
+
+/* Taylor series on |x| <= pi/4 (truncation error below 1e-11), evaluated in Q32/Q34:
+ *   sin x = x - x^3 Ps(z),       Ps = 1/3! - z/5! + z^2/7! - z^3/9! + z^4/11!
+ *   cos x = 1 - z/2 + z^2 Pc(z), Pc = 1/4! - z/6! + z^2/8! - z^3/10! + z^4/12!,  z = x^2.
+ * Coefficients in Q34; every product stays below 2^63. */
+static const int64_t rc_sin_coef_q34[5] = {2863311531, -143165577, 3408704, -47343, 430};
+static const int64_t rc_cos_coef_q34[5] = {715827883, -23860929, 426088, -4734, 36};
+
+#define RC_TWO_PI_Q32 26986075409ULL /* round(2 pi * 2^32) */
+
+static int64_t rc_horner_q34(const int64_t *coef, int64_t z_q32)
+{
+    int64_t acc = coef[4];
+    for (int k = 3; k >= 0; --k) {
+        acc = coef[k] + rc_shr_round(acc * z_q32, 32u);
+    }
+    return acc;
+}
+
+void rc_sincos(uint32_t angle_bam, q30_t *sin_q30, q30_t *cos_q30)
+{
+    uint32_t quadrant = angle_bam >> 30;
+    uint32_t f = angle_bam & 0x3FFFFFFFu;          /* angle within the quadrant, 2^30 = 90 deg */
+    bool upper = f > 0x20000000u;                  /* beyond 45 deg: use the complement */
+    uint32_t g = upper ? 0x40000000u - f : f;      /* 0 .. 2^29 */
+    /* x = g / 2^30 * pi/2 rad = g * 2 pi / 2^32; in Q32 that is g * 2 pi (< 2^31.7). */
+    int64_t x_q32 = (int64_t)(((uint64_t)g * RC_TWO_PI_Q32 + ((uint64_t)1 << 31)) >> 32);
+    /* x^2 < 0.62 * 2^64: form it unsigned */
+    int64_t z_q32 = (int64_t)(((uint64_t)x_q32 * (uint64_t)x_q32 + ((uint64_t)1 << 31)) >> 32);
+    int64_t x3_q32 = rc_shr_round(x_q32 * z_q32, 32u);
+    int64_t z2_q32 = rc_shr_round(z_q32 * z_q32, 32u);
+    int64_t s_q32 = x_q32 - rc_shr_round(x3_q32 * rc_horner_q34(rc_sin_coef_q34, z_q32), 34u);
+    int64_t c_q32 = ((int64_t)1 << 32) - rc_shr_round(z_q32, 1u) +
+                    rc_shr_round(z2_q32 * rc_horner_q34(rc_cos_coef_q34, z_q32), 34u);
+    int64_t s = rc_shr_round(s_q32, 2u);
+    int64_t c = rc_shr_round(c_q32, 2u);
+    if (upper) {
+        int64_t t = s;
+        s = c;
+        c = t;
+    }
+    int64_t sq;
+    int64_t cq;
+    switch (quadrant) {
+    case 0u: sq = s; cq = c; break;
+    case 1u: sq = c; cq = -s; break;
+    case 2u: sq = -s; cq = -c; break;
+    default: sq = -c; cq = s; break;
+    }
+    *sin_q30 = (q30_t)sq;
+    *cos_q30 = (q30_t)cq;
+}
+
+int32_t rc_round_sqrt_q16(uint64_t s_q16)
+{
+    uint32_t r = rc_isqrt64_floor(s_q16);
+    uint64_t k = r >> 8;
+    uint64_t b = (k << 8) + 128u; /* (k + 0.5) µm in 1/256 µm */
+    return (int32_t)(k + (s_q16 >= b * b ? 1u : 0u));
+}

@@ -1,0 +1,31 @@
+"""Shared fixtures: the firmware core (sanitizer build under `make test`) and the robot."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from hil.core import ROOT, Core
+from hil.robot import DEFAULT_ROBOT, Robot
+
+
+@pytest.fixture(scope="session")
+def core() -> Core:
+    return Core()
+
+
+@pytest.fixture(scope="session")
+def robot() -> Robot:
+    return DEFAULT_ROBOT
+
+
+@pytest.fixture(scope="session")
+def ringfw() -> Path:
+    """The firmware executable (sanitizer build under `make test`)."""
+    env = os.environ.get("RINGCLIMB_FW")
+    path = Path(env) if env else ROOT / "build" / "host" / "ringfw"
+    if not path.exists():
+        pytest.fail(f"{path} not found: run `make firmware`")
+    return path

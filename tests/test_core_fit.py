@@ -7,23 +7,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hil.core import RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
-from hil.reference.circle import circle_from_readings, sensor_directions
+from hil.reference.circle import circle_from_readings
+from hil.reference.readings import beam_axis_readings_um
 from hil.robot import UM, Robot
 
 TOL_UM = 1.0
-
-
-def readings_for(robot: Robot, centre_m: np.ndarray, radius_m: np.ndarray) -> np.ndarray:
-    """Exact readings (m) of the three beams toward the ring centre hitting a circle (n, 3)."""
-    e = sensor_directions(robot)  # (3, 2)
-    s = robot.sensor_radius_um * UM
-    # sensor at s e, beam direction -e: point s e - d e; |s e - d e - c| = r, nearest root
-    c = centre_m[:, None, :]
-    ce = np.einsum("nkj,kj->nk", np.broadcast_to(c, (len(c), 3, 2)), e)
-    cc = np.sum(centre_m**2, axis=1)[:, None]
-    # (s - d)^2 - 2 (s - d) c.e + |c|^2 - r^2 = 0  ->  rho = c.e + sqrt((c.e)^2 - |c|^2 + r^2)
-    rho = ce + np.sqrt(ce**2 - cc + radius_m[:, None] ** 2)
-    return s - rho
 
 
 def random_cases(robot: Robot, n: int, seed: int) -> np.ndarray:
@@ -35,7 +23,7 @@ def random_cases(robot: Robot, n: int, seed: int) -> np.ndarray:
     off = rng.uniform(0, 1, size=m) * np.minimum(0.1, 0.9 * radius)
     phi = rng.uniform(0, 2 * np.pi, size=m)
     centre = np.stack([off * np.cos(phi), off * np.sin(phi)], axis=1)
-    d_um = np.rint(readings_for(robot, centre, radius) / UM).astype(np.int64)
+    d_um = np.rint(beam_axis_readings_um(robot, centre, radius)).astype(np.int64)
     keep = np.all((d_um >= robot.sensor_min_um) & (d_um <= robot.sensor_max_um), axis=1)
     geo = d_um[keep][: 3 * n // 4]
     arb = rng.integers(robot.sensor_min_um, robot.sensor_max_um + 1, size=(n - len(geo), 3))

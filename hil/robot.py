@@ -42,7 +42,9 @@ class Robot:
     sensor_angles_deg: tuple[float, ...] = SENSOR_ANGLES_DEG
     sensor_min_um: int = 20_000
     sensor_max_um: int = 400_000
-    cond_max: float = field(default=60.0)
+    # Singularity guard threshold: valid workspace poses of the default robot reach at most ~4.0;
+    # its twist singularity lies at yaw ±90°, beyond the joint-angle limits.
+    cond_max: float = field(default=10.0)
 
     @property
     def a_um(self) -> NDArray[np.int64]:

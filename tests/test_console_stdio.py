@@ -27,11 +27,13 @@ def run_console(ringfw: Path, text: bytes, timeout: float = 30.0) -> list[str]:
 
 
 def test_help_and_unknown(ringfw: Path) -> None:
-    out = run_console(ringfw, b"help\nbogus 1 2\n\n   \nIK 0 0 450 0 0 0\n")
-    assert len(out) == 3
-    assert out[0].startswith("ok commands:") and "ik <x_mm>" in out[0] and "fit <d1_mm>" in out[0]
+    out = run_console(ringfw, b"help\nbogus 1 2\n\n   \nIK 0 0 450 0 0 0\nhelp ik\nhelp nope\n")
+    assert len(out) == 5
+    assert out[0].startswith("ok commands: help ik fit ")
     assert out[1].startswith("err unknown command 'bogus'")
     assert out[2].startswith("err unknown command 'IK'")
+    assert out[3] == "ok usage: ik <x_mm> <y_mm> <z_mm> <roll_deg> <pitch_deg> <yaw_deg>"
+    assert out[4].startswith("err unknown command 'nope'")
 
 
 def test_typed_poses_within_2um(ringfw: Path, robot: Robot) -> None:
@@ -106,7 +108,7 @@ def test_malformed_lines(ringfw: Path) -> None:
         b"a b c d e f g h i j\n": "err too_many_arguments",
         b"ik 0 0 450 0 0 0 \x01\n": "err bad_character",
         b"x" * 500 + b"\n": "err line_too_long max=120",
-        b"help extra\n": "err usage: help",
+        b"help extra words\n": "err usage: help",
     }
     text = b"".join(cases)
     out = run_console(ringfw, text)

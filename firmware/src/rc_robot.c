@@ -45,7 +45,7 @@ int rc_robot_init(rc_robot_t *robot, int32_t ring_radius_um, const int32_t alpha
     robot->leg_min_um = 380000;
     robot->leg_max_um = 580000;
     robot->joint_angle_max_mdeg = 40000;
-    robot->cond_max = 60;
+    robot->cond_max = 10;
     robot->sensor_radius_um = 240000;
     robot->sensor_min_um = 20000;
     robot->sensor_max_um = 400000;

@@ -1,0 +1,1 @@
+"""float64 reference implementations (numpy) that every firmware result is checked against."""

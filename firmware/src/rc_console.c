@@ -1,6 +1,7 @@
 /* ringclimb firmware core — serial console (see rc_console.h). */
 #include "rc_console.h"
 
+#include "rc_crc16.h"
 #include "rc_fit.h"
 #include "rc_ik.h"
 #include "rc_pose.h"
@@ -17,14 +18,43 @@ typedef struct {
 static void rc_cmd_help(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
 static void rc_cmd_ik(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
 static void rc_cmd_fit(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
+static void rc_cmd_version(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
+static void rc_cmd_status(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
+static void rc_cmd_params(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
+static void rc_cmd_get(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
+static void rc_cmd_set(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
+static void rc_cmd_motion(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
+static void rc_cmd_crc(rc_console_t *con, int argc, char **argv, rc_text_t *reply);
 
 static const rc_command_t rc_commands[] = {
-    {"help", "help", rc_cmd_help},
+    {"help", "help [command]", rc_cmd_help},
     {"ik", "ik <x_mm> <y_mm> <z_mm> <roll_deg> <pitch_deg> <yaw_deg>", rc_cmd_ik},
     {"fit", "fit <d1_mm> <d2_mm> <d3_mm>", rc_cmd_fit},
+    {"version", "version", rc_cmd_version},
+    {"status", "status", rc_cmd_status},
+    {"params", "params", rc_cmd_params},
+    {"get", "get <name>", rc_cmd_get},
+    {"set", "set <name> <value>", rc_cmd_set},
+    {"climb", "climb <mm>", rc_cmd_motion},
+    {"descend", "descend <mm>", rc_cmd_motion},
+    {"stop", "stop", rc_cmd_motion},
+    {"home", "home", rc_cmd_motion},
+    {"estop", "estop", rc_cmd_motion},
+    {"resume", "resume", rc_cmd_motion},
+    {"crc", "crc on|off", rc_cmd_crc},
 };
 
 #define RC_N_COMMANDS (sizeof rc_commands / sizeof rc_commands[0])
+
+static const rc_command_t *rc_find(const char *name)
+{
+    for (size_t k = 0; k < RC_N_COMMANDS; ++k) {
+        if (rc_str_eq(name, rc_commands[k].name)) {
+            return &rc_commands[k];
+        }
+    }
+    return NULL;
+}
 
 static void rc_usage(const rc_command_t *cmd, rc_text_t *reply)
 {
@@ -35,16 +65,28 @@ static void rc_usage(const rc_command_t *cmd, rc_text_t *reply)
 static void rc_cmd_help(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
 {
     (void)con;
-    (void)argv;
+    if (argc == 2) {
+        const rc_command_t *cmd = rc_find(argv[1]);
+        if (cmd == NULL) {
+            rc_text_str(reply, "err unknown command '");
+            rc_text_str(reply, argv[1]);
+            rc_text_str(reply, "'");
+            return;
+        }
+        rc_text_str(reply, "ok usage: ");
+        rc_text_str(reply, cmd->usage);
+        return;
+    }
     if (argc != 1) {
-        rc_usage(&rc_commands[0], reply);
+        rc_usage(rc_find("help"), reply);
         return;
     }
     rc_text_str(reply, "ok commands:");
     for (size_t i = 0; i < RC_N_COMMANDS; ++i) {
-        rc_text_str(reply, i == 0u ? " " : " | ");
-        rc_text_str(reply, rc_commands[i].usage);
+        rc_text_str(reply, " ");
+        rc_text_str(reply, rc_commands[i].name);
     }
+    rc_text_str(reply, " (help <command> for its usage)");
 }
 
 static void rc_bad_number(rc_text_t *reply, int index, const char *tok)
@@ -67,7 +109,7 @@ static void rc_out_of_range(rc_text_t *reply, int index, const char *what)
 static void rc_cmd_ik(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
 {
     if (argc != 7) {
-        rc_usage(&rc_commands[1], reply);
+        rc_usage(rc_find("ik"), reply);
         return;
     }
     int64_t v[6];
@@ -89,7 +131,7 @@ static void rc_cmd_ik(rc_console_t *con, int argc, char **argv, rc_text_t *reply
     rc_pose_t pose;
     rc_pose_from_euler(p_um, v[3], v[4], v[5], &pose);
     rc_ik_out_t ik;
-    int rc = rc_ik(con->robot, &pose, &ik);
+    int rc = rc_ik(&con->node->robot, &pose, &ik);
     switch (rc) {
     case RC_OK:
         rc_text_str(reply, "ok legs_um=");
@@ -107,18 +149,18 @@ static void rc_cmd_ik(rc_console_t *con, int argc, char **argv, rc_text_t *reply
         rc_text_str(reply, " len_um=");
         rc_text_int(reply, ik.len_um[ik.leg]);
         rc_text_str(reply, rc == RC_ERR_LEG_SHORT ? " min_um=" : " max_um=");
-        rc_text_int(reply, rc == RC_ERR_LEG_SHORT ? con->robot->leg_min_um : con->robot->leg_max_um);
+        rc_text_int(reply, rc == RC_ERR_LEG_SHORT ? con->node->robot.leg_min_um : con->node->robot.leg_max_um);
         return;
     case RC_ERR_JOINT_A:
     case RC_ERR_JOINT_B:
         rc_text_str(reply, rc == RC_ERR_JOINT_A ? "err joint_angle_a leg=" : "err joint_angle_b leg=");
         rc_text_int(reply, ik.leg + 1);
         rc_text_str(reply, " max_deg=");
-        rc_text_fixed(reply, con->robot->joint_angle_max_mdeg, 3u);
+        rc_text_fixed(reply, con->node->robot.joint_angle_max_mdeg, 3u);
         return;
     case RC_ERR_SINGULAR:
         rc_text_str(reply, "err singular cond_max=");
-        rc_text_int(reply, con->robot->cond_max);
+        rc_text_int(reply, con->node->robot.cond_max);
         return;
     default:
         rc_text_str(reply, "err out_of_range pose");
@@ -129,7 +171,7 @@ static void rc_cmd_ik(rc_console_t *con, int argc, char **argv, rc_text_t *reply
 static void rc_cmd_fit(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
 {
     if (argc != 4) {
-        rc_usage(&rc_commands[2], reply);
+        rc_usage(rc_find("fit"), reply);
         return;
     }
     int32_t d_um[RC_SENSORS];
@@ -139,19 +181,19 @@ static void rc_cmd_fit(rc_console_t *con, int argc, char **argv, rc_text_t *repl
             rc_bad_number(reply, i + 1, argv[i + 1]);
             return;
         }
-        if (v < con->robot->sensor_min_um || v > con->robot->sensor_max_um) {
+        if (v < con->node->robot.sensor_min_um || v > con->node->robot.sensor_max_um) {
             rc_text_str(reply, "err reading_out_of_range sensor=");
             rc_text_int(reply, i + 1);
             rc_text_str(reply, " min_mm=");
-            rc_text_fixed(reply, con->robot->sensor_min_um, 3u);
+            rc_text_fixed(reply, con->node->robot.sensor_min_um, 3u);
             rc_text_str(reply, " max_mm=");
-            rc_text_fixed(reply, con->robot->sensor_max_um, 3u);
+            rc_text_fixed(reply, con->node->robot.sensor_max_um, 3u);
             return;
         }
         d_um[i] = (int32_t)v;
     }
     rc_fit_out_t fit;
-    int rc = rc_fit_circle3(con->robot, d_um, &fit);
+    int rc = rc_fit_circle3(&con->node->robot, d_um, &fit);
     if (rc == RC_OK) {
         rc_text_str(reply, "ok dx_um=");
         rc_text_int(reply, fit.dx_um);
@@ -161,21 +203,204 @@ static void rc_cmd_fit(rc_console_t *con, int argc, char **argv, rc_text_t *repl
         rc_text_int(reply, fit.r_um);
     } else if (rc == RC_ERR_DEGENERATE) {
         rc_text_str(reply, "err degenerate points are (nearly) collinear max_radius_mm=");
-        rc_text_fixed(reply, con->robot->fit_max_radius_um, 3u);
+        rc_text_fixed(reply, con->node->robot.fit_max_radius_um, 3u);
     } else {
         rc_text_str(reply, "err reading_out_of_range");
     }
 }
 
-void rc_console_init(rc_console_t *con, const rc_robot_t *robot, rc_console_write_fn write,
+static void rc_cmd_version(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
+{
+    if (argc != 1) {
+        rc_usage(rc_find(argv[0]), reply);
+        return;
+    }
+    rc_text_str(reply, "ok ringclimb-fw " RC_FW_VERSION " node=");
+    rc_text_int(reply, con->node->id);
+}
+
+static void rc_cmd_status(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
+{
+    if (argc != 1) {
+        rc_usage(rc_find(argv[0]), reply);
+        return;
+    }
+    const rc_node_t *n = con->node;
+    rc_text_str(reply, "ok node=");
+    rc_text_int(reply, n->id);
+    rc_text_str(reply, n->id == 1u ? " role=gait_master state=" : " role=follower state=");
+    rc_text_str(reply, rc_node_state_name(n->state));
+    rc_text_str(reply, " faults=0x");
+    rc_text_hex(reply, n->faults, 8u);
+    rc_text_str(reply, " clamp=");
+    rc_text_str(reply, rc_node_clamp_name(n->clamp));
+    rc_text_str(reply, " clock=");
+    rc_text_str(reply, n->sim_clock ? "sim" : "wall");
+    rc_text_str(reply, " rx=");
+    rc_text_int(reply, n->rx_frames);
+    rc_text_str(reply, " rejected=");
+    rc_text_int(reply, n->rx_rejected);
+    rc_text_str(reply, " last_reject=");
+    rc_text_str(reply, rc_node_reject_name(n->last_reject));
+    rc_text_str(reply, " tx=");
+    rc_text_int(reply, n->tx_frames);
+    rc_text_str(reply, " console_rejected=");
+    rc_text_int(reply, con->lines_rejected);
+}
+
+static void rc_cmd_params(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
+{
+    if (argc != 1) {
+        rc_usage(rc_find(argv[0]), reply);
+        return;
+    }
+    rc_text_str(reply, "ok");
+    for (int i = 0; i < (int)RC_PARAM_COUNT; ++i) {
+        const rc_param_def_t *d = rc_param_def(i);
+        rc_text_str(reply, i == 0 ? " " : ",");
+        rc_text_str(reply, d->name);
+        rc_text_str(reply, "=");
+        rc_text_int(reply, con->node->params.v[i]);
+    }
+}
+
+static void rc_param_line(rc_text_t *reply, const rc_param_def_t *d, int32_t v)
+{
+    rc_text_str(reply, "ok ");
+    rc_text_str(reply, d->name);
+    rc_text_str(reply, "=");
+    rc_text_int(reply, v);
+    rc_text_str(reply, " id=");
+    rc_text_int(reply, d->id);
+    rc_text_str(reply, " min=");
+    rc_text_int(reply, d->min);
+    rc_text_str(reply, " max=");
+    rc_text_int(reply, d->max);
+}
+
+static void rc_cmd_get(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
+{
+    if (argc != 2) {
+        rc_usage(rc_find(argv[0]), reply);
+        return;
+    }
+    int index = rc_param_find_name(argv[1]);
+    int32_t v = 0;
+    if (index < 0 || rc_node_param_get(con->node, index, &v) != RC_PST_OK) {
+        rc_text_str(reply, "err unknown_parameter '");
+        rc_text_str(reply, argv[1]);
+        rc_text_str(reply, "' (try params)");
+        return;
+    }
+    rc_param_line(reply, rc_param_def(index), v);
+}
+
+static void rc_cmd_set(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
+{
+    if (argc != 3) {
+        rc_usage(rc_find(argv[0]), reply);
+        return;
+    }
+    int index = rc_param_find_name(argv[1]);
+    if (index < 0) {
+        rc_text_str(reply, "err unknown_parameter '");
+        rc_text_str(reply, argv[1]);
+        rc_text_str(reply, "' (try params)");
+        return;
+    }
+    const rc_param_def_t *d = rc_param_def(index);
+    int64_t v;
+    int rc = rc_parse_int(argv[2], INT32_MIN, INT32_MAX, &v);
+    if (rc != RC_OK) {
+        rc_text_str(reply, "err bad_number value='");
+        rc_text_str(reply, argv[2]);
+        rc_text_str(reply, "' (an integer in the unit of the name)");
+        return;
+    }
+    switch (rc_node_param_set(con->node, index, (int32_t)v)) {
+    case RC_PST_OK:
+        rc_param_line(reply, d, con->node->params.v[index]);
+        return;
+    case RC_PST_REFUSED_MOVING:
+        rc_text_str(reply, "err refused: the robot is moving (stop first)");
+        return;
+    case RC_PST_STORE_FAILED:
+        rc_text_str(reply, "err store_failed: parameter not changed");
+        return;
+    default:
+        rc_text_str(reply, "err out_of_range ");
+        rc_text_str(reply, d->name);
+        rc_text_str(reply, " min=");
+        rc_text_int(reply, d->min);
+        rc_text_str(reply, " max=");
+        rc_text_int(reply, d->max);
+        rc_text_str(reply, " (and consistent with the other limits)");
+        return;
+    }
+}
+
+static void rc_cmd_motion(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
+{
+    const rc_command_t *self = rc_find(argv[0]);
+    rc_cmd_t cmd = rc_str_eq(argv[0], "climb")     ? RC_CMD_CLIMB
+                   : rc_str_eq(argv[0], "descend") ? RC_CMD_DESCEND
+                   : rc_str_eq(argv[0], "stop")    ? RC_CMD_STOP
+                   : rc_str_eq(argv[0], "home")    ? RC_CMD_HOME
+                   : rc_str_eq(argv[0], "estop")   ? RC_CMD_ESTOP
+                                                   : RC_CMD_RESUME;
+    bool wants_arg = cmd == RC_CMD_CLIMB || cmd == RC_CMD_DESCEND;
+    if (argc != (wants_arg ? 2 : 1)) {
+        rc_usage(self, reply);
+        return;
+    }
+    int64_t mm = 0;
+    if (wants_arg) {
+        int rc = rc_parse_int(argv[1], 1, RC_CLIMB_MAX_MM, &mm);
+        if (rc != RC_OK) {
+            rc_text_str(reply, rc == RC_ERR_RANGE ? "err out_of_range mm min=1 max="
+                                                  : "err bad_number mm max=");
+            rc_text_int(reply, RC_CLIMB_MAX_MM);
+            return;
+        }
+    }
+    uint16_t detail;
+    rc_result_t res = rc_node_command(con->node, cmd, (int32_t)mm, &detail);
+    if (res == RC_RES_OK) {
+        rc_text_str(reply, "ok ");
+        rc_text_str(reply, argv[0]);
+        rc_text_str(reply, " state=");
+    } else {
+        rc_text_str(reply, "err ");
+        rc_text_str(reply, rc_node_result_name(res));
+        rc_text_str(reply, " state=");
+    }
+    rc_text_str(reply, rc_node_state_name(con->node->state));
+}
+
+static void rc_cmd_crc(rc_console_t *con, int argc, char **argv, rc_text_t *reply)
+{
+    if (argc != 2 || (!rc_str_eq(argv[1], "on") && !rc_str_eq(argv[1], "off"))) {
+        rc_usage(rc_find(argv[0]), reply);
+        return;
+    }
+    /* takes effect after this reply: `crc on` is answered with a CRC (the new mode), `crc off`
+     * too (the command itself was a machine-mode line) */
+    con->machine_next = rc_str_eq(argv[1], "on");
+    con->machine = con->machine || con->machine_next;
+    rc_text_str(reply, con->machine_next ? "ok crc on" : "ok crc off");
+}
+
+void rc_console_init(rc_console_t *con, rc_node_t *node, rc_console_write_fn write,
                      void *write_ctx, const char *eol)
 {
+    con->machine = false;
+    con->machine_next = false;
     con->len = 0;
     con->overflow = false;
     con->bad_char = false;
     con->after_cr = false;
     con->eol = eol;
-    con->robot = robot;
+    con->node = node;
     con->write = write;
     con->write_ctx = write_ctx;
     con->lines_ok = 0;
@@ -193,6 +418,11 @@ static void rc_console_emit(rc_console_t *con, rc_text_t *reply)
         con->lines_rejected++;
     } else {
         con->lines_ok++;
+    }
+    if (con->machine) {
+        uint16_t crc = rc_crc16((const uint8_t *)reply->data, reply->len);
+        rc_text_str(reply, "*");
+        rc_text_hex(reply, crc, 4u);
     }
     rc_text_str(reply, con->eol);
     con->write(con->write_ctx, reply->data, reply->len);
@@ -214,8 +444,27 @@ void rc_console_line(rc_console_t *con, const char *line)
     buf[n] = '\0';
     char *argv[RC_CONSOLE_ARGS_MAX];
     int argc = 0;
-    rc_text_t reply;
-    rc_text_clear(&reply);
+    rc_text_t *reply = &con->reply;
+    rc_text_clear(reply);
+    if (con->machine && n > 0u) {
+        /* the line must end in "*XXXX" over the text before the '*' */
+        uint16_t want = 0;
+        bool ok = n >= 5u && buf[n - 5u] == '*';
+        for (size_t k = n - 4u; ok && k < n; ++k) {
+            char c = buf[k];
+            int h = c >= '0' && c <= '9' ? c - '0' : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                    : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+            ok = h >= 0;
+            want = (uint16_t)((uint16_t)(want << 4) | (uint16_t)(h < 0 ? 0 : h));
+        }
+        if (!ok || rc_crc16((const uint8_t *)buf, n - 5u) != want) {
+            rc_text_str(reply, "err crc (machine mode: end each command in *XXXX)");
+            rc_console_emit(con, reply);
+            return;
+        }
+        n -= 5u;
+        buf[n] = '\0';
+    }
     size_t i = 0;
     while (i < n) {
         while (i < n && rc_is_space(buf[i])) {
@@ -225,9 +474,9 @@ void rc_console_line(rc_console_t *con, const char *line)
             break;
         }
         if (argc == RC_CONSOLE_ARGS_MAX) {
-            rc_text_str(&reply, "err too_many_arguments max=");
-            rc_text_int(&reply, RC_CONSOLE_ARGS_MAX);
-            rc_console_emit(con, &reply);
+            rc_text_str(reply, "err too_many_arguments max=");
+            rc_text_int(reply, RC_CONSOLE_ARGS_MAX);
+            rc_console_emit(con, reply);
             return;
         }
         argv[argc++] = &buf[i];
@@ -238,30 +487,31 @@ void rc_console_line(rc_console_t *con, const char *line)
     if (argc == 0) {
         return; /* empty line: no reply */
     }
-    for (size_t k = 0; k < RC_N_COMMANDS; ++k) {
-        if (rc_str_eq(argv[0], rc_commands[k].name)) {
-            rc_commands[k].run(con, argc, argv, &reply);
-            rc_console_emit(con, &reply);
-            return;
-        }
+    const rc_command_t *cmd = rc_find(argv[0]);
+    if (cmd != NULL) {
+        con->machine_next = con->machine;
+        cmd->run(con, argc, argv, reply);
+        rc_console_emit(con, reply);
+        con->machine = con->machine_next;
+        return;
     }
-    rc_text_str(&reply, "err unknown command '");
-    rc_text_str(&reply, argv[0]);
-    rc_text_str(&reply, "' (try help)");
-    rc_console_emit(con, &reply);
+    rc_text_str(reply, "err unknown command '");
+    rc_text_str(reply, argv[0]);
+    rc_text_str(reply, "' (try help)");
+    rc_console_emit(con, reply);
 }
 
 static void rc_console_end_line(rc_console_t *con)
 {
-    rc_text_t reply;
-    rc_text_clear(&reply);
+    rc_text_t *reply = &con->reply;
+    rc_text_clear(reply);
     if (con->overflow) {
-        rc_text_str(&reply, "err line_too_long max=");
-        rc_text_int(&reply, RC_CONSOLE_LINE_MAX);
-        rc_console_emit(con, &reply);
+        rc_text_str(reply, "err line_too_long max=");
+        rc_text_int(reply, RC_CONSOLE_LINE_MAX);
+        rc_console_emit(con, reply);
     } else if (con->bad_char) {
-        rc_text_str(&reply, "err bad_character (printable ASCII only)");
-        rc_console_emit(con, &reply);
+        rc_text_str(reply, "err bad_character (printable ASCII only)");
+        rc_console_emit(con, reply);
     } else {
         con->line[con->len] = '\0';
         rc_console_line(con, con->line);

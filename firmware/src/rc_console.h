@@ -5,11 +5,15 @@
  * (or CRLF) end a line, tab counts as a space.  Lines longer than RC_CONSOLE_LINE_MAX and lines
  * containing other control bytes are answered with an error and otherwise ignored.
  * Legs are numbered 1..6 and sensors 1..3 in console text.
+ *
+ * Machine mode (`crc on`): every reply line ends in "*XXXX", the CRC-16/IBM-3740 in upper-case
+ * hex of the text before the '*', and every command must end in its own "*XXXX" (else `err crc`,
+ * and the command is not executed).  `crc off` (itself carrying a CRC) returns to human mode.
  */
 #ifndef RC_CONSOLE_H
 #define RC_CONSOLE_H
 
-#include "rc_robot.h"
+#include "rc_node.h"
 #include "rc_text.h"
 
 #define RC_CONSOLE_LINE_MAX 120
@@ -24,14 +28,17 @@ typedef struct {
     bool bad_char;   /* the current line contained a control byte */
     bool after_cr;   /* swallow the LF of a CRLF */
     const char *eol; /* "\n" or "\r\n" */
-    const rc_robot_t *robot;
+    bool machine;      /* machine mode: CRC on every line */
+    bool machine_next; /* the mode after the current reply */
+    rc_node_t *node;
     rc_console_write_fn write;
     void *write_ctx;
+    rc_text_t reply; /* the reply being built (kept here, off the stack) */
     uint32_t lines_ok;
     uint32_t lines_rejected;
 } rc_console_t;
 
-void rc_console_init(rc_console_t *con, const rc_robot_t *robot, rc_console_write_fn write,
+void rc_console_init(rc_console_t *con, rc_node_t *node, rc_console_write_fn write,
                      void *write_ctx, const char *eol);
 
 void rc_console_feed(rc_console_t *con, const uint8_t *data, size_t len);

@@ -1,74 +1,271 @@
-/* ringclimb firmware as a Linux process (the POSIX port): command-line options, the console on
- * stdin/stdout.  One process stands in for one ring microcontroller. */
+/* ringclimb firmware as a Linux process (the POSIX port).  One process stands in for one ring
+ * controller: it owns the node core, connects it to a CAN bus (socketcand client or SocketCAN),
+ * serves the console on a pseudo-terminal or on stdin/stdout, and keeps the parameters in a file.
+ *
+ *   ringfw [--node 1|2] [--can socketcand:HOST:PORT:BUS | socketcan:IFACE]
+ *          --console pty|stdio [--params FILE] [--clock sim|wall]
+ */
 #include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <termios.h>
+#include <time.h>
 #include <unistd.h>
 
+#include "can_io.h"
+#include "params_file.h"
 #include "rc_console.h"
-#include "rc_robot.h"
+#include "rc_node.h"
 
-static void stdout_write(void *ctx, const char *data, size_t len)
+typedef struct {
+    int console_in;
+    int console_out;
+    bool console_is_pty;
+    const char *params_path;
+    can_io_t can;
+    bool have_can;
+    rc_node_t node;
+    rc_console_t con;
+    rc_hal_t hal;
+} app_t;
+
+static volatile sig_atomic_t g_stop = 0;
+
+static void on_signal(int sig)
 {
-    (void)ctx;
+    (void)sig;
+    g_stop = 1;
+}
+
+static uint64_t now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000u + (uint64_t)ts.tv_nsec / 1000000u;
+}
+
+static void console_write(void *ctx, const char *data, size_t len)
+{
+    app_t *app = ctx;
     size_t off = 0;
     while (off < len) {
-        ssize_t n = write(STDOUT_FILENO, data + off, len - off);
+        ssize_t n = write(app->console_out, data + off, len - off);
         if (n < 0) {
             if (errno == EINTR) {
                 continue;
             }
-            exit(1); /* stdout gone: nothing sensible left to do */
+            if (errno == EAGAIN && app->console_is_pty) {
+                return; /* nobody reads the pty: drop the reply rather than block the node */
+            }
+            if (!app->console_is_pty) {
+                exit(1); /* stdout gone */
+            }
+            return;
         }
         off += (size_t)n;
     }
 }
 
+static int hal_can_send(void *ctx, uint32_t id, const uint8_t *data, uint8_t len)
+{
+    app_t *app = ctx;
+    return app->have_can ? can_io_send(&app->can, id, data, len) : -1;
+}
+
+static int hal_params_store(void *ctx, const rc_params_t *params)
+{
+    app_t *app = ctx;
+    if (app->params_path == NULL) {
+        return 0; /* no storage configured: the value lives until the process ends */
+    }
+    return params_file_store(app->params_path, params);
+}
+
+static void can_rx(void *ctx, uint32_t id, const uint8_t *data, uint8_t len)
+{
+    app_t *app = ctx;
+    rc_node_rx(&app->node, id, data, len);
+}
+
+static int open_pty(app_t *app)
+{
+    int fd = posix_openpt(O_RDWR | O_NOCTTY);
+    if (fd < 0 || grantpt(fd) != 0 || unlockpt(fd) != 0) {
+        perror("ringfw: pty");
+        return -1;
+    }
+    const char *name = ptsname(fd);
+    if (name == NULL) {
+        perror("ringfw: ptsname");
+        return -1;
+    }
+    /* raw mode from the start, on the slave side, so no line discipline touches the bytes */
+    int slave = open(name, O_RDWR | O_NOCTTY);
+    if (slave >= 0) {
+        struct termios tio;
+        if (tcgetattr(slave, &tio) == 0) {
+            cfmakeraw(&tio);
+            (void)tcsetattr(slave, TCSANOW, &tio);
+        }
+        close(slave);
+    }
+    (void)fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+    printf("console: %s\n", name);
+    fflush(stdout);
+    app->console_in = fd;
+    app->console_out = fd;
+    app->console_is_pty = true;
+    return 0;
+}
+
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: ringfw --console stdio\n"
-               "  --console stdio   serve the console on stdin/stdout (exit 0 at end of input)\n");
+    fprintf(f,
+            "usage: ringfw [--node 1|2] [--can SPEC] --console pty|stdio [--params FILE]\n"
+            "              [--clock sim|wall]\n"
+            "  --node N        ring controller: 1 = ring A (gait master), 2 = ring B (default 1)\n"
+            "  --can SPEC      socketcand:HOST:PORT:BUS or socketcan:IFACE (default: no bus)\n"
+            "  --console MODE  pty: create a pseudo-terminal and print its path;\n"
+            "                  stdio: stdin/stdout, exit 0 at end of input\n"
+            "  --params FILE   parameter file (name=value lines), loaded at start, written on set\n"
+            "  --clock MODE    wall (default) or sim (time from the plant's SimTick frames)\n");
 }
 
 int main(int argc, char **argv)
 {
+    static app_t app;
     const char *console = NULL;
+    const char *can_spec = NULL;
+    const char *clock_mode = "wall";
+    long node_id = 1;
     for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--console") == 0 && i + 1 < argc) {
-            console = argv[++i];
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+        const char *a = argv[i];
+        bool has_value = i + 1 < argc;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
             return 0;
+        } else if (strcmp(a, "--console") == 0 && has_value) {
+            console = argv[++i];
+        } else if (strcmp(a, "--can") == 0 && has_value) {
+            can_spec = argv[++i];
+        } else if (strcmp(a, "--params") == 0 && has_value) {
+            app.params_path = argv[++i];
+        } else if (strcmp(a, "--clock") == 0 && has_value) {
+            clock_mode = argv[++i];
+        } else if (strcmp(a, "--node") == 0 && has_value) {
+            char *end = NULL;
+            node_id = strtol(argv[++i], &end, 10);
+            if (*end != '\0' || (node_id != 1 && node_id != 2)) {
+                fprintf(stderr, "ringfw: --node must be 1 or 2\n");
+                return 2;
+            }
         } else {
-            fprintf(stderr, "ringfw: unknown or incomplete option '%s'\n", argv[i]);
+            fprintf(stderr, "ringfw: unknown or incomplete option '%s'\n", a);
             usage(stderr);
             return 2;
         }
     }
-    if (console == NULL || strcmp(console, "stdio") != 0) {
-        fprintf(stderr, "ringfw: --console stdio is required\n");
+    if (console == NULL || (strcmp(console, "stdio") != 0 && strcmp(console, "pty") != 0)) {
+        fprintf(stderr, "ringfw: --console pty|stdio is required\n");
         usage(stderr);
         return 2;
     }
-    rc_robot_t robot;
-    rc_robot_default(&robot);
-    rc_console_t con;
-    rc_console_init(&con, &robot, stdout_write, NULL, "\n");
-    uint8_t buf[512];
-    for (;;) {
-        ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
-        if (n == 0) {
-            break;
+    if (strcmp(clock_mode, "wall") != 0 && strcmp(clock_mode, "sim") != 0) {
+        fprintf(stderr, "ringfw: --clock must be sim or wall\n");
+        return 2;
+    }
+    bool sim = strcmp(clock_mode, "sim") == 0;
+    if (sim && can_spec == NULL) {
+        fprintf(stderr, "ringfw: --clock sim needs --can (the plant's ticks come over the bus)\n");
+        return 2;
+    }
+    char err[512];
+    if (can_spec != NULL) {
+        if (can_io_parse(&app.can, can_spec, err, sizeof err) != 0) {
+            fprintf(stderr, "ringfw: --can: %s\n", err);
+            return 2;
         }
-        if (n < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            perror("ringfw: stdin");
+        app.can.rx = can_rx;
+        app.can.rx_ctx = &app;
+        app.have_can = true;
+    }
+    app.hal.ctx = &app;
+    app.hal.can_send = hal_can_send;
+    app.hal.params_store = hal_params_store;
+    rc_node_init(&app.node, (uint8_t)node_id, sim, &app.hal);
+    if (app.params_path != NULL) {
+        rc_params_t p = app.node.params;
+        if (params_file_load(app.params_path, &p, err, sizeof err) != 0 ||
+            rc_node_load_params(&app.node, &p) != RC_OK) {
+            fprintf(stderr, "ringfw: --params: %s\n", err);
+            return 2;
+        }
+    }
+    if (strcmp(console, "pty") == 0) {
+        if (open_pty(&app) != 0) {
             return 1;
         }
-        rc_console_feed(&con, buf, (size_t)n);
+    } else {
+        app.console_in = STDIN_FILENO;
+        app.console_out = STDOUT_FILENO;
+    }
+    rc_console_init(&app.con, &app.node, console_write, &app, app.console_is_pty ? "\r\n" : "\n");
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    signal(SIGPIPE, SIG_IGN);
+    uint64_t t0 = now_ms();
+    bool console_open = true;
+    while (!g_stop) {
+        uint64_t t = now_ms();
+        struct pollfd pfd[2];
+        int nfd = 0;
+        int console_slot = -1;
+        int can_slot = -1;
+        if (console_open) {
+            pfd[nfd].fd = app.console_in;
+            pfd[nfd].events = POLLIN;
+            console_slot = nfd++;
+        }
+        if (app.have_can) {
+            int fd = can_io_service(&app.can, t);
+            if (fd >= 0) {
+                pfd[nfd].fd = fd;
+                pfd[nfd].events = POLLIN;
+                can_slot = nfd++;
+            }
+        }
+        int timeout = sim ? 50 : 5;
+        int rc = poll(pfd, (nfds_t)nfd, timeout);
+        if (rc < 0 && errno != EINTR) {
+            perror("ringfw: poll");
+            return 1;
+        }
+        t = now_ms();
+        if (can_slot >= 0 && (pfd[can_slot].revents & (POLLIN | POLLHUP | POLLERR)) != 0) {
+            can_io_read(&app.can, t);
+        }
+        if (console_slot >= 0 && (pfd[console_slot].revents & (POLLIN | POLLHUP | POLLERR)) != 0) {
+            uint8_t buf[512];
+            ssize_t n = read(app.console_in, buf, sizeof buf);
+            if (n > 0) {
+                rc_console_feed(&app.con, buf, (size_t)n);
+            } else if (n == 0 || (errno != EAGAIN && errno != EINTR && errno != EIO)) {
+                if (!app.console_is_pty) {
+                    break; /* end of input: done */
+                }
+            } else if (errno == EIO && app.console_is_pty) {
+                /* no one has the pty open right now: wait for a client */
+                struct timespec ts = {0, 20 * 1000 * 1000};
+                nanosleep(&ts, NULL);
+            }
+        }
+        if (!sim) {
+            rc_node_step(&app.node, (uint32_t)(t - t0));
+        }
     }
     return 0;
 }

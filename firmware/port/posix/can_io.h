@@ -1,0 +1,45 @@
+/* CAN access for the POSIX port: a socketcand rawmode client over TCP, or a SocketCAN raw socket.
+ * Non-blocking; the caller polls can_io_fd() and calls can_io_read() when it is readable. */
+#ifndef CAN_IO_H
+#define CAN_IO_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "sc_proto.h"
+
+typedef enum { CAN_IO_SOCKETCAND, CAN_IO_SOCKETCAN } can_io_kind_t;
+
+typedef void (*can_io_rx_fn)(void *ctx, uint32_t id, const uint8_t *data, uint8_t len);
+
+typedef struct {
+    can_io_kind_t kind;
+    char host[128];
+    int port;
+    char bus[64];    /* socketcand bus name, or SocketCAN interface */
+    int fd;          /* -1 while disconnected */
+    bool ready;      /* socketcand: handshake done */
+    int stage;       /* socketcand handshake stage */
+    sc_scanner_t scan;
+    uint64_t retry_at_ms;
+    uint32_t reconnects;
+    uint32_t malformed; /* elements from the server we could not parse */
+    uint32_t dropped_tx; /* frames not sent because the bus was down */
+    can_io_rx_fn rx;
+    void *rx_ctx;
+} can_io_t;
+
+/* Parse "socketcand:HOST:PORT:BUS" or "socketcan:IFACE"; 0 or -1 with a message in err. */
+int can_io_parse(can_io_t *io, const char *spec, char *err, unsigned errlen);
+
+/* Connect if due (call often); returns the fd to poll or -1. */
+int can_io_service(can_io_t *io, uint64_t now_ms);
+
+/* Read what is available and dispatch frames; handles disconnects (reconnect later). */
+void can_io_read(can_io_t *io, uint64_t now_ms);
+
+int can_io_send(can_io_t *io, uint32_t id, const uint8_t *data, uint8_t len);
+
+bool can_io_up(const can_io_t *io);
+
+#endif

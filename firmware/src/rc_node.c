@@ -1,0 +1,463 @@
+/* ringclimb firmware core — node: protocol, state and validation (see rc_node.h). */
+#include "rc_node.h"
+
+#include "ringclimb.h"
+#include "ringclimb_e2e_ids.h"
+
+/* Node-specific messages are laid out identically for both nodes; node 2's identifiers and
+ * E2E data ids are node 1's plus one.  The generated node-1 pack/unpack serve both. */
+#define RC_NODE_ID(base_n1, node) ((uint32_t)(base_n1) + (uint32_t)(node) - 1u)
+_Static_assert(RINGCLIMB_HEARTBEAT_N2_FRAME_ID == RINGCLIMB_HEARTBEAT_N1_FRAME_ID + 1u, "ids");
+_Static_assert(RINGCLIMB_COMMAND_ACK_N2_FRAME_ID == RINGCLIMB_COMMAND_ACK_N1_FRAME_ID + 1u, "ids");
+_Static_assert(RINGCLIMB_COMMAND_ACK_N2_E2E_DATA_ID == RINGCLIMB_COMMAND_ACK_N1_E2E_DATA_ID + 1u,
+               "ids");
+_Static_assert(RINGCLIMB_PARAM_REPLY_N2_FRAME_ID == RINGCLIMB_PARAM_REPLY_N1_FRAME_ID + 1u, "ids");
+_Static_assert(RINGCLIMB_STATUS_N2_FRAME_ID == RINGCLIMB_STATUS_N1_FRAME_ID + 1u, "ids");
+_Static_assert(RINGCLIMB_FAULT_REPORT_N2_FRAME_ID == RINGCLIMB_FAULT_REPORT_N1_FRAME_ID + 1u,
+               "ids");
+_Static_assert(RINGCLIMB_SIM_STEP_DONE_N2_FRAME_ID == RINGCLIMB_SIM_STEP_DONE_N1_FRAME_ID + 1u,
+               "ids");
+_Static_assert(RINGCLIMB_SIM_CLAMP_IN_N2_FRAME_ID == RINGCLIMB_SIM_CLAMP_IN_N1_FRAME_ID + 1u,
+               "ids");
+
+#define RC_TARGET_ALL 15u
+#define RC_E2E_MAX_DELTA 2u
+
+static void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int len)
+{
+    if (len < 0) {
+        node->tx_errors++;
+        return;
+    }
+    if (node->hal == NULL || node->hal->can_send == NULL) {
+        return;
+    }
+    if (node->hal->can_send(node->hal->ctx, id, data, (uint8_t)len) == 0) {
+        node->tx_frames++;
+    } else {
+        node->tx_errors++;
+    }
+}
+
+static void rc_node_reject(rc_node_t *node, uint32_t can_id, rc_reject_t why)
+{
+    node->rx_rejected++;
+    node->last_reject = why;
+    node->last_reject_id = can_id;
+}
+
+int rc_node_load_params(rc_node_t *node, const rc_params_t *params)
+{
+    rc_robot_t robot = node->robot;
+    if (rc_params_apply(params, &robot) != RC_OK) {
+        return RC_ERR_RANGE;
+    }
+    node->params = *params;
+    node->robot = robot;
+    return RC_OK;
+}
+
+int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *hal)
+{
+    if (node == NULL || (id != 1u && id != 2u)) {
+        return RC_ERR_ARG;
+    }
+    node->id = id;
+    node->sim_clock = sim_clock;
+    node->state = RC_ST_IDLE;
+    node->faults = 0;
+    node->clamp = RC_CLAMP_UNKNOWN;
+    node->pad_contact = 0;
+    rc_robot_default(&node->robot);
+    rc_params_defaults(&node->params);
+    (void)rc_params_apply(&node->params, &node->robot);
+    node->hal = hal;
+    node->now_ms = 0;
+    node->boot_ms = 0;
+    node->last_heartbeat_ms = 0;
+    node->heartbeat_due = true;
+    node->sim_tick = 0;
+    node->job = RC_CMD_NONE;
+    node->job_target_mm = 0;
+    node->interval = 0;
+    node->rx_frames = 0;
+    node->rx_rejected = 0;
+    node->last_reject = RC_REJ_NONE;
+    node->last_reject_id = 0;
+    node->tx_frames = 0;
+    node->tx_errors = 0;
+    (void)rc_e2e_rx_init(&node->rx_command, RC_E2E_MAX_DELTA);
+    rc_e2e_tx_init(&node->tx_ack);
+    return RC_OK;
+}
+
+bool rc_node_is_moving(const rc_node_t *node)
+{
+    switch (node->state) {
+    case RC_ST_CENTRING:
+    case RC_ST_MOVING:
+    case RC_ST_CLAMPING:
+    case RC_ST_RELEASING:
+    case RC_ST_HOMING:
+        return true;
+    default:
+        return false;
+    }
+}
+
+/* ---------------------------------------------------------------- outgoing frames */
+
+static void rc_node_send_heartbeat(rc_node_t *node)
+{
+    struct ringclimb_heartbeat_n1_t hb = {0};
+    uint8_t buf[8];
+    hb.state = (uint8_t)node->state;
+    hb.role = node->id == 1u ? 1u : 2u;
+    hb.free = node->clamp == RC_CLAMP_OPEN ? 1u : 0u;
+    hb.sim_clock = node->sim_clock ? 1u : 0u;
+    hb.clamp = (uint8_t)node->clamp;
+    hb.faults = (uint16_t)(node->faults & 0xFFFFu);
+    uint32_t up_s = (node->now_ms - node->boot_ms) / 1000u;
+    hb.uptime_s = (uint16_t)(up_s > 0xFFFFu ? 0xFFFFu : up_s);
+    hb.rejected_low = (uint8_t)(node->rx_rejected & 0xFFu);
+    hb.interval_low = (uint8_t)(node->interval & 0xFFu);
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_HEARTBEAT_N1_FRAME_ID, node->id), buf,
+                 ringclimb_heartbeat_n1_pack(buf, &hb, sizeof buf));
+}
+
+static void rc_node_send_status(rc_node_t *node)
+{
+    struct ringclimb_status_n1_t st = {0};
+    uint8_t buf[8];
+    st.rx_frames = (uint16_t)(node->rx_frames & 0xFFFFu);
+    st.rejected = (uint16_t)(node->rx_rejected > 0xFFFFu ? 0xFFFFu : node->rx_rejected);
+    st.last_reject = (uint8_t)node->last_reject;
+    st.last_reject_id = (uint16_t)(node->last_reject_id & 0x7FFu);
+    st.protocol_version = (uint8_t)RINGCLIMB_PROTOCOL_VERSION;
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_STATUS_N1_FRAME_ID, node->id), buf,
+                 ringclimb_status_n1_pack(buf, &st, sizeof buf));
+}
+
+static void rc_node_send_ack(rc_node_t *node, uint8_t seq, rc_cmd_t cmd, rc_result_t res,
+                             uint16_t detail)
+{
+    struct ringclimb_command_ack_n1_t ack = {0};
+    uint8_t buf[8];
+    ack.node = node->id;
+    ack.seq = seq;
+    ack.command = (uint8_t)cmd;
+    ack.result = (uint8_t)res;
+    ack.state = (uint8_t)node->state;
+    ack.detail = detail;
+    int len = ringclimb_command_ack_n1_pack(buf, &ack, sizeof buf);
+    if (len == (int)RINGCLIMB_COMMAND_ACK_N1_LENGTH) {
+        uint8_t did = (uint8_t)RC_NODE_ID(RINGCLIMB_COMMAND_ACK_N1_E2E_DATA_ID, node->id);
+        if (rc_e2e_tx_protect(&node->tx_ack, did, buf, (uint8_t)len) != RC_E2E_OK) {
+            len = -1;
+        }
+    }
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_COMMAND_ACK_N1_FRAME_ID, node->id), buf, len);
+}
+
+static void rc_node_send_param_reply(rc_node_t *node, uint8_t seq, uint8_t op,
+                                     rc_param_status_t status, uint16_t param_id, int32_t value)
+{
+    struct ringclimb_param_reply_n1_t rep = {0};
+    uint8_t buf[8];
+    rep.seq = seq;
+    rep.op = op;
+    rep.status = (uint8_t)status;
+    rep.param_id = param_id;
+    rep.value = value;
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_PARAM_REPLY_N1_FRAME_ID, node->id), buf,
+                 ringclimb_param_reply_n1_pack(buf, &rep, sizeof buf));
+}
+
+/* ---------------------------------------------------------------- commands and parameters */
+
+rc_result_t rc_node_command(rc_node_t *node, rc_cmd_t cmd, int32_t arg_mm, uint16_t *detail)
+{
+    *detail = 0;
+    switch (cmd) {
+    case RC_CMD_CLIMB:
+    case RC_CMD_DESCEND:
+    case RC_CMD_HOME:
+        if (node->id != 1u) {
+            return RC_RES_NOT_MASTER;
+        }
+        if (cmd != RC_CMD_HOME && (arg_mm <= 0 || arg_mm > RC_CLIMB_MAX_MM)) {
+            *detail = (uint16_t)RC_CLIMB_MAX_MM;
+            return RC_RES_BAD_ARG;
+        }
+        if (node->state == RC_ST_ESTOP || node->state == RC_ST_FAULT) {
+            return RC_RES_FAULT_ACTIVE;
+        }
+        if (rc_node_is_moving(node)) {
+            return RC_RES_BUSY;
+        }
+        node->job = cmd;
+        node->job_target_mm = cmd == RC_CMD_HOME ? 0 : arg_mm;
+        node->state = cmd == RC_CMD_HOME ? RC_ST_HOMING : RC_ST_CENTRING;
+        return RC_RES_OK;
+    case RC_CMD_STOP:
+        if (node->state == RC_ST_ESTOP || node->state == RC_ST_FAULT) {
+            return RC_RES_FAULT_ACTIVE;
+        }
+        node->job = RC_CMD_NONE;
+        node->state = rc_node_is_moving(node) ? RC_ST_STOPPED : node->state;
+        return RC_RES_OK;
+    case RC_CMD_ESTOP:
+        node->job = RC_CMD_NONE;
+        node->state = RC_ST_ESTOP;
+        node->faults |= RC_FAULT_ESTOP;
+        return RC_RES_OK;
+    case RC_CMD_RESUME:
+        if (node->state != RC_ST_ESTOP && node->state != RC_ST_FAULT &&
+            node->state != RC_ST_STOPPED) {
+            return RC_RES_REFUSED_STATE;
+        }
+        node->faults = 0;
+        node->state = RC_ST_IDLE;
+        return RC_RES_OK;
+    case RC_CMD_REPORT:
+        node->heartbeat_due = true;
+        return RC_RES_OK;
+    default:
+        return RC_RES_UNKNOWN_COMMAND;
+    }
+}
+
+rc_param_status_t rc_node_param_get(const rc_node_t *node, int index, int32_t *value)
+{
+    if (rc_param_def(index) == NULL) {
+        return RC_PST_UNKNOWN_ID;
+    }
+    *value = node->params.v[index];
+    return RC_PST_OK;
+}
+
+rc_param_status_t rc_node_param_set(rc_node_t *node, int index, int32_t value)
+{
+    if (rc_param_def(index) == NULL) {
+        return RC_PST_UNKNOWN_ID;
+    }
+    if (rc_node_is_moving(node)) {
+        return RC_PST_REFUSED_MOVING;
+    }
+    rc_params_t trial = node->params;
+    if (rc_params_set(&trial, index, value) != RC_OK) {
+        return RC_PST_OUT_OF_RANGE;
+    }
+    rc_robot_t robot = node->robot;
+    if (rc_params_apply(&trial, &robot) != RC_OK) {
+        return RC_PST_OUT_OF_RANGE;
+    }
+    if (node->hal != NULL && node->hal->params_store != NULL &&
+        node->hal->params_store(node->hal->ctx, &trial) != 0) {
+        return RC_PST_STORE_FAILED; /* nothing changed: the stored set is still the old one */
+    }
+    node->params = trial;
+    node->robot = robot;
+    return RC_PST_OK;
+}
+
+/* ---------------------------------------------------------------- received frames */
+
+static bool rc_target_is_me(const rc_node_t *node, uint8_t target)
+{
+    return target == node->id || target == RC_TARGET_ALL;
+}
+
+static void rc_node_rx_command(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len)
+{
+    struct ringclimb_host_command_t msg;
+    /* Every node checks every host command (the host's alive counter runs over all of them,
+     * whichever node they address); only then does the target decide who acts. */
+    int rc = rc_e2e_rx_check(&node->rx_command, RINGCLIMB_HOST_COMMAND_E2E_DATA_ID, data, len,
+                             RINGCLIMB_HOST_COMMAND_LENGTH);
+    if (rc == RC_E2E_ERR_LEN) {
+        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        return;
+    }
+    if (rc == RC_E2E_ERR_CRC) {
+        rc_node_reject(node, can_id, RC_REJ_CRC);
+        return;
+    }
+    if (rc != RC_E2E_OK) {
+        rc_node_reject(node, can_id, RC_REJ_COUNTER);
+        return;
+    }
+    if (ringclimb_host_command_unpack(&msg, data, len) != 0) {
+        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        return;
+    }
+    if (!rc_target_is_me(node, msg.target)) {
+        return;
+    }
+    if (!ringclimb_host_command_command_is_in_range(msg.command)) {
+        rc_node_reject(node, can_id, RC_REJ_RANGE);
+        rc_node_send_ack(node, msg.seq, (rc_cmd_t)msg.command, RC_RES_UNKNOWN_COMMAND, 0);
+        return;
+    }
+    uint16_t detail;
+    rc_result_t res = rc_node_command(node, (rc_cmd_t)msg.command, msg.arg, &detail);
+    rc_node_send_ack(node, msg.seq, (rc_cmd_t)msg.command, res, detail);
+}
+
+static void rc_node_rx_param(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len)
+{
+    struct ringclimb_param_request_t req;
+    if (len != RINGCLIMB_PARAM_REQUEST_LENGTH) {
+        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        return;
+    }
+    (void)ringclimb_param_request_unpack(&req, data, len);
+    if (req.target != node->id) {
+        return;
+    }
+    int32_t value = 0;
+    rc_param_status_t st;
+    uint16_t pid = req.param_id;
+    if (req.op == 0u || req.op == 1u) {
+        int index = rc_param_find_id(req.param_id);
+        if (index < 0) {
+            st = RC_PST_UNKNOWN_ID;
+        } else if (req.op == 0u) {
+            st = rc_node_param_get(node, index, &value);
+        } else {
+            st = rc_node_param_set(node, index, req.value);
+            (void)rc_node_param_get(node, index, &value);
+        }
+    } else if (req.op == 2u) {
+        /* get by index: enumerate the table */
+        const rc_param_def_t *def = rc_param_def((int)req.param_id);
+        if (def == NULL) {
+            st = RC_PST_UNKNOWN_ID;
+        } else {
+            st = rc_node_param_get(node, (int)req.param_id, &value);
+            pid = def->id;
+        }
+    } else {
+        st = RC_PST_BAD_OP;
+    }
+    if (st == RC_PST_UNKNOWN_ID || st == RC_PST_OUT_OF_RANGE || st == RC_PST_BAD_OP ||
+        st == RC_PST_REFUSED_MOVING) {
+        rc_node_reject(node, can_id,
+                       st == RC_PST_UNKNOWN_ID ? RC_REJ_UNKNOWN_ID
+                       : st == RC_PST_REFUSED_MOVING ? RC_REJ_STATE
+                                                      : RC_REJ_RANGE);
+    }
+    rc_node_send_param_reply(node, req.seq, req.op, st, pid, value);
+}
+
+static void rc_node_periodic(rc_node_t *node)
+{
+    uint32_t period = (uint32_t)node->params.v[RC_P_HEARTBEAT_MS];
+    if (node->heartbeat_due || node->now_ms - node->last_heartbeat_ms >= period) {
+        node->heartbeat_due = false;
+        node->last_heartbeat_ms = node->now_ms;
+        rc_node_send_heartbeat(node);
+        rc_node_send_status(node);
+    }
+}
+
+static void rc_node_rx_tick(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len)
+{
+    struct ringclimb_sim_tick_t tick;
+    if (!node->sim_clock) {
+        return; /* a wall-clock node ignores the plant's time */
+    }
+    if (len != RINGCLIMB_SIM_TICK_LENGTH) {
+        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        return;
+    }
+    (void)ringclimb_sim_tick_unpack(&tick, data, len);
+    node->sim_tick = tick.tick;
+    node->now_ms = tick.time_us / 1000u;
+    rc_node_periodic(node);
+    struct ringclimb_sim_step_done_n1_t done = {0};
+    uint8_t buf[8];
+    done.tick = tick.tick;
+    done.state = (uint8_t)node->state;
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_SIM_STEP_DONE_N1_FRAME_ID, node->id), buf,
+                 ringclimb_sim_step_done_n1_pack(buf, &done, sizeof buf));
+}
+
+static void rc_node_rx_clamp_in(rc_node_t *node, uint32_t can_id, const uint8_t *data,
+                                uint8_t len)
+{
+    struct ringclimb_sim_clamp_in_n1_t in;
+    if (len != RINGCLIMB_SIM_CLAMP_IN_N1_LENGTH) {
+        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        return;
+    }
+    (void)ringclimb_sim_clamp_in_n1_unpack(&in, data, len);
+    if (in.closed_sw != 0u && in.open_sw != 0u) {
+        rc_node_reject(node, can_id, RC_REJ_RANGE); /* both end switches: impossible */
+        return;
+    }
+    node->pad_contact = in.pad_contact;
+    if (in.closed_sw != 0u) {
+        node->clamp = in.pad_contact == 7u ? RC_CLAMP_CLOSED_CONFIRMED : RC_CLAMP_FAULT;
+    } else if (in.open_sw != 0u) {
+        node->clamp = RC_CLAMP_OPEN;
+    }
+}
+
+void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len)
+{
+    if (len > 8u) {
+        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        return;
+    }
+    node->rx_frames++;
+    if (can_id == RINGCLIMB_HOST_COMMAND_FRAME_ID) {
+        rc_node_rx_command(node, can_id, data, len);
+    } else if (can_id == RINGCLIMB_PARAM_REQUEST_FRAME_ID) {
+        rc_node_rx_param(node, can_id, data, len);
+    } else if (can_id == RINGCLIMB_SIM_TICK_FRAME_ID) {
+        rc_node_rx_tick(node, can_id, data, len);
+    } else if (can_id == RC_NODE_ID(RINGCLIMB_SIM_CLAMP_IN_N1_FRAME_ID, node->id)) {
+        rc_node_rx_clamp_in(node, can_id, data, len);
+    }
+    /* every other identifier is another participant's traffic */
+}
+
+void rc_node_step(rc_node_t *node, uint32_t now_ms)
+{
+    if (node->sim_clock) {
+        return; /* time moves with SimTick only */
+    }
+    node->now_ms = now_ms;
+    rc_node_periodic(node);
+}
+
+/* ---------------------------------------------------------------- names */
+
+const char *rc_node_state_name(rc_state_t state)
+{
+    static const char *const names[] = {"boot",      "idle",   "centring", "moving", "clamping",
+                                        "releasing", "homing", "stopped",  "estop",  "fault"};
+    return (unsigned)state < 10u ? names[state] : "?";
+}
+
+const char *rc_node_clamp_name(rc_clamp_t clamp)
+{
+    static const char *const names[] = {"unknown", "open",    "closing",
+                                        "closed",  "opening", "fault"};
+    return (unsigned)clamp < 6u ? names[clamp] : "?";
+}
+
+const char *rc_node_result_name(rc_result_t result)
+{
+    static const char *const names[] = {"ok",   "refused_state", "bad_arg",      "unknown_command",
+                                        "busy", "interlock",     "fault_active", "not_master"};
+    return (unsigned)result < 8u ? names[result] : "?";
+}
+
+const char *rc_node_reject_name(rc_reject_t reject)
+{
+    static const char *const names[] = {"none",  "length", "crc",        "counter",
+                                        "range", "state",  "unknown_id", "target"};
+    return (unsigned)reject < 8u ? names[reject] : "?";
+}

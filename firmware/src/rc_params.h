@@ -1,0 +1,66 @@
+/* ringclimb firmware core — the node's parameters: one table of names, CAN ids, units, ranges and
+ * defaults.  Values are int32 in the unit their name carries.  Writes are range-checked here and
+ * cross-checked (rc_params_apply) against the robot's derived limits before they take effect. */
+#ifndef RC_PARAMS_H
+#define RC_PARAMS_H
+
+#include "rc_robot.h"
+
+typedef enum {
+    RC_P_LEG_MIN_UM = 0,
+    RC_P_LEG_MAX_UM,
+    RC_P_JOINT_ANGLE_MAX_MDEG,
+    RC_P_COND_MAX,
+    RC_P_STEP_UM,
+    RC_P_STEP_MIN_UM,
+    RC_P_STEP_MAX_UM,
+    RC_P_STEP_ADAPTIVE,
+    RC_P_CENTRING_BEAM,
+    RC_P_BEAM_HALF_ANGLE_MDEG,
+    RC_P_CONTROL_PERIOD_MS,
+    RC_P_HEARTBEAT_MS,
+    RC_P_PEER_TIMEOUT_MS,
+    RC_P_CLAMP_TIMEOUT_MS,
+    RC_P_LEG_SPEED_UM_S,
+    RC_P_LEG_TOLERANCE_UM,
+    RC_P_SENSOR_MIN_UM,
+    RC_P_SENSOR_MAX_UM,
+    RC_P_FIT_MAX_RADIUS_UM,
+    RC_P_CLEARANCE_MIN_UM,
+    RC_PARAM_COUNT
+} rc_param_index_t;
+
+typedef struct {
+    const char *name;
+    uint16_t id; /* CAN ParamRequest id */
+    int32_t min;
+    int32_t max;
+    int32_t def;
+    const char *help;
+} rc_param_def_t;
+
+typedef struct {
+    int32_t v[RC_PARAM_COUNT];
+} rc_params_t;
+
+enum {
+    RC_PARAM_ERR_UNKNOWN = -40, /* no parameter of that name or id */
+    RC_PARAM_ERR_RANGE = -41,   /* outside its range, or inconsistent with another parameter */
+};
+
+const rc_param_def_t *rc_param_def(int index);
+int rc_param_find_name(const char *name); /* index or RC_PARAM_ERR_UNKNOWN */
+int rc_param_find_id(uint16_t id);        /* index or RC_PARAM_ERR_UNKNOWN */
+
+void rc_params_defaults(rc_params_t *p);
+
+/* Range-check one value and the whole set's consistency; on success store it. */
+int rc_params_set(rc_params_t *p, int index, int32_t value);
+
+/* Consistency of a whole set (each value in range, min < max pairs ordered). */
+int rc_params_check(const rc_params_t *p);
+
+/* Copy the geometric limits into the robot (and re-derive). */
+int rc_params_apply(const rc_params_t *p, rc_robot_t *robot);
+
+#endif

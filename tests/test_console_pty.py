@@ -1,0 +1,166 @@
+"""The firmware's console on a pseudo-terminal, opened with pyserial like any serial port, and its
+machine mode (CRC-16/IBM-3740 on every line); parameter files."""
+
+from __future__ import annotations
+
+import subprocess
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+import serial
+from crc import Calculator, Crc16
+
+CRC16 = Calculator(Crc16.IBM_3740)
+
+
+def with_crc(text: str) -> str:
+    return f"{text}*{CRC16.checksum(text.encode()):04X}"
+
+
+def check_crc(line: str) -> str:
+    body, _, tail = line.rpartition("*")
+    assert len(tail) == 4 and int(tail, 16) == CRC16.checksum(body.encode()), line
+    return body
+
+
+class PtyNode:
+    def __init__(self, ringfw: Path, *args: str) -> None:
+        self.proc = subprocess.Popen(
+            [str(ringfw), "--console", "pty", *args],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        assert self.proc.stdout is not None
+        first = self.proc.stdout.readline().strip()
+        assert first.startswith("console: /dev/pts/"), first
+        self.path = first.split(": ", 1)[1]
+        self.port = serial.Serial(self.path, 115200, timeout=5)
+
+    def ask(self, line: str) -> str:
+        self.port.write(line.encode() + b"\r")
+        reply = self.port.readline().decode("ascii")
+        assert reply.endswith("\r\n"), repr(reply)
+        return reply[:-2]
+
+    def close(self) -> int:
+        self.port.close()
+        self.proc.terminate()
+        return self.proc.wait(timeout=10)
+
+
+@pytest.fixture
+def node(ringfw: Path) -> Iterator[PtyNode]:
+    n = PtyNode(ringfw)
+    yield n
+    assert n.close() == 0
+
+
+def test_pty_console_answers(node: PtyNode) -> None:
+    assert node.ask("fit 140 140 140") == "ok dx_um=0 dy_um=0 r_um=100000"
+    assert node.ask("version").startswith("ok ringclimb-fw ")
+    assert node.ask("status").startswith("ok node=1 role=gait_master state=idle")
+    assert node.ask("ik 0 0 450 0 0 0") == "ok legs_um=494583,494583,494583,494583,494583,494583"
+
+
+def test_machine_mode(node: PtyNode) -> None:
+    assert check_crc(node.ask("crc on")) == "ok crc on"
+    assert check_crc(node.ask("status")).startswith("err crc")
+    assert check_crc(node.ask("fit 140 140 140*0000")).startswith("err crc")
+    good = node.ask(with_crc("fit 140 140 140"))
+    assert check_crc(good) == "ok dx_um=0 dy_um=0 r_um=100000"
+    assert check_crc(node.ask(with_crc("get cond_max"))).startswith("ok cond_max=10 ")
+    # a corrupted command is refused and not executed
+    cmd = with_crc("set step_um 40000")
+    bad = cmd.replace("40000", "50000")
+    assert check_crc(node.ask(bad)).startswith("err crc")
+    assert check_crc(node.ask(with_crc("get step_um"))).startswith("ok step_um=30000 ")
+    assert check_crc(node.ask(with_crc("crc off"))) == "ok crc off"
+    assert node.ask("get step_um").startswith("ok step_um=30000 ")
+
+
+def test_garbage_on_the_pty(node: PtyNode) -> None:
+    node.port.write(bytes(range(256)) + b"\r" + b"A" * 1000 + b"\r")
+    time.sleep(0.2)
+    replies = []
+    while node.port.in_waiting:
+        replies.append(node.port.readline().decode("ascii"))
+    assert all(r.startswith("err ") for r in replies), replies
+    assert node.ask("status").startswith("ok node=1")
+
+
+def test_motion_commands_and_parameter_interlock(node: PtyNode) -> None:
+    assert node.ask("climb 0").startswith("err out_of_range")
+    assert node.ask("climb 20001").startswith("err out_of_range")
+    assert node.ask("climb 1.5").startswith("err bad_number")
+    assert node.ask("climb 300") == "ok climb state=centring"
+    assert node.ask("set step_um 20000").startswith("err refused")
+    assert node.ask("climb 300").startswith("err busy")
+    assert node.ask("stop") == "ok stop state=stopped"
+    assert node.ask("set step_um 20000").startswith("ok step_um=20000")
+    assert node.ask("estop") == "ok estop state=estop"
+    assert node.ask("climb 10").startswith("err fault_active")
+    assert node.ask("resume") == "ok resume state=idle"
+
+
+def test_node_2_is_not_the_gait_master(ringfw: Path) -> None:
+    n = PtyNode(ringfw, "--node", "2")
+    try:
+        assert n.ask("status").startswith("ok node=2 role=follower")
+        assert n.ask("climb 100").startswith("err not_master")
+    finally:
+        assert n.close() == 0
+
+
+def run(ringfw: Path, *args: str, stdin: bytes = b"") -> subprocess.CompletedProcess[bytes]:
+    return subprocess.run([str(ringfw), *args], input=stdin, capture_output=True, timeout=20)
+
+
+def test_params_file_round_trip(ringfw: Path, tmp_path: Path) -> None:
+    f = tmp_path / "node1.params"
+    out = run(ringfw, "--console", "stdio", "--params", str(f), stdin=b"set step_um 45000\n")
+    assert out.returncode == 0 and out.stdout.startswith(b"ok step_um=45000"), out
+    assert "step_um=45000" in f.read_text()
+    assert not (tmp_path / "node1.params.tmp").exists()
+    out = run(ringfw, "--console", "stdio", "--params", str(f), stdin=b"get step_um\n")
+    assert out.stdout.startswith(b"ok step_um=45000")
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        ("step_um=45000\nbogus=1\n", "unknown parameter 'bogus'"),
+        ("step_um=fast\n", "not an integer"),
+        ("step_um=1\n", "outside 5000..60000"),
+        ("leg_min_um=590000\n", "inconsistent"),
+        ("just words\n", "expected name=value"),
+        ("step_um=" + "9" * 400 + "\n", "line too long"),
+    ],
+)
+def test_broken_params_files_are_refused(
+    ringfw: Path, tmp_path: Path, content: str, message: str
+) -> None:
+    f = tmp_path / "bad.params"
+    f.write_text(content)
+    out = run(ringfw, "--console", "stdio", "--params", str(f))
+    assert out.returncode == 2
+    assert message in out.stderr.decode(), out.stderr
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--console", "tty"],
+        ["--node", "3", "--console", "stdio"],
+        ["--console", "stdio", "--clock", "sim"],
+        ["--console", "stdio", "--can", "udp:1.2.3.4"],
+        ["--console", "stdio", "--can", "socketcand:127.0.0.1:notaport:x"],
+        ["--console", "stdio", "--bogus"],
+    ],
+)
+def test_bad_command_lines(ringfw: Path, args: list[str]) -> None:
+    out = run(ringfw, *args)
+    assert out.returncode == 2
+    assert out.stderr.startswith(b"ringfw: ")

@@ -105,6 +105,7 @@ PYTEST_ARGS ?=
 
 test: $(STAMP) firmware-host firmware-san
 	$(PY) -m ruff check host hil protocol tests
+	$(PY) -m protocol.generate --check
 	$(SAN_ENV) $(PY) -m pytest -q $(PYTEST_ARGS)
 
 bench: $(STAMP) firmware-host

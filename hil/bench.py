@@ -19,6 +19,10 @@ BENCHES = {
 }
 
 
+# these take --out FILE; the others --out DIR
+FILE_OUT = {"bus"}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="run the project's benchmarks")
     ap.add_argument("--out", type=Path, default=Path("build/bench"))
@@ -34,7 +38,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"bench {name}: not available ({exc})", file=sys.stderr)
             failed.append(name)
             continue
-        rc = mod.main(["--out", str(args.out)])
+        out = args.out / f"{name}.json" if name in FILE_OUT else args.out
+        rc = mod.main(["--out", str(out)])
         if rc:
             failed.append(name)
     if failed:

@@ -10,6 +10,12 @@ import pytest
 from hil.core import ROOT, Core
 from hil.robot import DEFAULT_ROBOT, Robot
 
+# `make test` preloads the AddressSanitizer runtime so this Python process can load the sanitizer
+# build of the core.  It has done its work once the process runs; child processes (the cantools
+# and python-can tools, the sanitizer build of ringfw, which links its own runtime) must not
+# inherit it.
+os.environ.pop("LD_PRELOAD", None)
+
 
 @pytest.fixture(scope="session")
 def core() -> Core:

@@ -1,0 +1,8 @@
+# Protocol: regenerate the firmware's C pack/unpack from protocol/ringclimb.dbc (commit the result).
+.PHONY: protocol protocol-check
+
+protocol: $(STAMP)
+	$(PY) -m protocol.generate
+
+protocol-check: $(STAMP)
+	$(PY) -m protocol.generate --check

@@ -1,0 +1,76 @@
+"""The ringclimb CAN protocol: the DBC, end-to-end protection and the C generator.
+
+``protocol/ringclimb.dbc`` defines every frame; Python encodes and decodes it with cantools
+(:func:`database`), the firmware uses C generated from it (:mod:`protocol.generate`).
+Safety-relevant frames are E2E protected (:mod:`protocol.e2e`, definition in README.md).
+"""
+
+from protocol.db import (
+    DBC_PATH,
+    E2E_COUNTER_BYTE,
+    E2E_CRC_BYTE,
+    NODE_RING_A,
+    NODE_RING_B,
+    NODES,
+    SIM_ID_FIRST,
+    SIM_ID_LAST,
+    TARGET_ALL,
+    E2EInfo,
+    check_ranges,
+    database,
+    e2e_info,
+    e2e_table,
+    encode,
+    is_sim_id,
+    load_database,
+    node_message,
+    protocol_version,
+)
+from protocol.e2e import (
+    CRC8_CHECK,
+    CounterChecker,
+    E2EReceiver,
+    E2ESender,
+    Verdict,
+    check,
+    check_bytes,
+    counter_of,
+    crc8_autosar,
+    e2e_crc,
+    protect,
+    protect_bytes,
+)
+
+__all__ = [
+    "CRC8_CHECK",
+    "DBC_PATH",
+    "E2E_COUNTER_BYTE",
+    "E2E_CRC_BYTE",
+    "NODES",
+    "NODE_RING_A",
+    "NODE_RING_B",
+    "SIM_ID_FIRST",
+    "SIM_ID_LAST",
+    "TARGET_ALL",
+    "CounterChecker",
+    "E2EInfo",
+    "E2EReceiver",
+    "E2ESender",
+    "Verdict",
+    "check",
+    "check_bytes",
+    "check_ranges",
+    "counter_of",
+    "crc8_autosar",
+    "database",
+    "e2e_crc",
+    "e2e_info",
+    "e2e_table",
+    "encode",
+    "is_sim_id",
+    "load_database",
+    "node_message",
+    "protect",
+    "protect_bytes",
+    "protocol_version",
+]

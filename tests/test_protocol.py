@@ -1,0 +1,258 @@
+"""The DBC and the Python E2E helpers."""
+
+from __future__ import annotations
+
+import random
+
+import can
+import pytest
+from cantools.database.can import Message
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import protocol
+from protocol import (
+    CRC8_CHECK,
+    CounterChecker,
+    E2EReceiver,
+    E2ESender,
+    Verdict,
+    check,
+    crc8_autosar,
+    database,
+    e2e_crc,
+    e2e_table,
+    protect,
+    protect_bytes,
+)
+from protocol.enums import SIGNAL_ENUMS
+
+SAFETY_MESSAGES = {
+    "HostCommand", "CommandAck_N1", "CommandAck_N2", "ClampRequest_N1", "ClampRequest_N2",
+    "ClampState_N1", "ClampState_N2", "SimLegSet123_N1", "SimLegSet456_N1", "SimClampOut_N1",
+    "SimClampOut_N2",
+}
+PER_NODE = ("Heartbeat", "Status", "Centring", "ClampRequest", "ClampState", "CommandAck",
+            "FaultReport", "ParamReply", "SimStepDone", "SimUltrasonic", "SimClampOut",
+            "SimClampIn")
+
+
+def _signal_range(sig: object) -> tuple[int, int]:
+    lo = sig.minimum if sig.minimum is not None else 0  # type: ignore[attr-defined]
+    hi = sig.maximum if sig.maximum is not None else 0  # type: ignore[attr-defined]
+    return int(lo), int(hi)
+
+
+def _random_values(msg: Message, rng: random.Random) -> dict[str, int]:
+    values: dict[str, int] = {}
+    mux_value = None
+    for sig in msg.signals:
+        if sig.is_multiplexer:
+            choices = sorted({i for s in msg.signals for i in (s.multiplexer_ids or [])})
+            mux_value = rng.choice(choices)
+            values[sig.name] = mux_value
+    for sig in msg.signals:
+        if sig.is_multiplexer:
+            continue
+        if sig.multiplexer_ids and mux_value not in sig.multiplexer_ids:
+            continue
+        lo, hi = _signal_range(sig)
+        values[sig.name] = rng.randint(lo, hi)
+    return values
+
+
+def test_dbc_loads_strict_and_is_integer_only() -> None:
+    db = database()
+    assert db.messages
+    names = {m.name for m in db.messages}
+    for base in PER_NODE:
+        assert {f"{base}_N1", f"{base}_N2"} <= names, base
+    for msg in db.messages:
+        assert not msg.is_extended_frame, msg.name
+        assert 0 < msg.frame_id <= 0x7FF
+        assert 1 <= msg.length <= 8
+        assert msg.comment, msg.name
+        for sig in msg.signals:
+            assert sig.scale == 1 and sig.offset == 0, (msg.name, sig.name)
+            assert not sig.is_float
+            assert sig.byte_order == "little_endian"
+            assert sig.minimum is not None and sig.maximum is not None
+            assert sig.comment, (msg.name, sig.name)
+
+
+def test_sim_range_and_senders() -> None:
+    for msg in database().messages:
+        sim = msg.name.startswith("Sim")
+        assert sim == protocol.is_sim_id(msg.frame_id), msg.name
+        if sim:
+            assert 0x700 <= msg.frame_id <= 0x7EF
+            assert "Plant" in msg.senders or any("Plant" in s.receivers for s in msg.signals)
+        else:
+            assert "Plant" not in msg.senders
+
+
+def test_node_specific_ids_are_base_plus_node() -> None:
+    db = database()
+    for base in PER_NODE:
+        n1 = db.get_message_by_name(f"{base}_N1").frame_id
+        n2 = db.get_message_by_name(f"{base}_N2").frame_id
+        assert n2 == n1 + 1 and n1 & 0xF == 1, base
+
+
+def test_safety_messages_share_the_e2e_layout() -> None:
+    table = e2e_table()
+    assert {info.name for info in table.values()} == SAFETY_MESSAGES
+    ids = [info.data_id for info in table.values()]
+    assert len(set(ids)) == len(ids) and all(0 < i <= 255 for i in ids)
+    db = database()
+    for info in table.values():
+        msg = db.get_message_by_frame_id(info.frame_id)
+        crc_sig = msg.get_signal_by_name("Crc")
+        cnt_sig = msg.get_signal_by_name("Counter")
+        assert (crc_sig.start, crc_sig.length) == (0, 8)
+        assert (cnt_sig.start, cnt_sig.length) == (8, 4)
+        assert 1 <= info.max_delta <= 14
+
+
+def test_enums_match_value_tables() -> None:
+    db = database()
+    checked = 0
+    for msg in db.messages:
+        base = msg.name.split("_N")[0]
+        for sig in msg.signals:
+            enum_cls = SIGNAL_ENUMS.get((base, sig.name))
+            if sig.choices and sig.name != "Index":
+                assert enum_cls is not None, (msg.name, sig.name)
+            if enum_cls is None:
+                continue
+            dbc = {int(k): str(v) for k, v in sig.choices.items()}
+            assert dbc == {int(e): e.name for e in enum_cls}, (msg.name, sig.name)
+            checked += 1
+    assert checked >= 20
+
+
+def test_every_message_round_trips() -> None:
+    rng = random.Random(1)
+    db = database()
+    for msg in db.messages:
+        for _ in range(50):
+            values = _random_values(msg, rng)
+            data = msg.encode(values, strict=True)
+            assert len(data) == msg.length
+            decoded = msg.decode(data, decode_choices=False)
+            assert {k: int(v) for k, v in decoded.items()} == values, msg.name
+
+
+def test_out_of_range_is_refused_on_encode() -> None:
+    msg = database().get_message_by_name("HostCommand")
+    with pytest.raises(Exception, match="Command"):
+        msg.encode({"Crc": 0, "Counter": 0, "Target": 1, "Command": 99, "Seq": 0, "Arg": 0})
+
+
+def test_crc8_autosar_check_value() -> None:
+    assert crc8_autosar(b"123456789") == CRC8_CHECK == 0xDF
+    # known AUTOSAR E2E profile vectors for CRC-8 0x2F
+    assert crc8_autosar(bytes(4)) == 0x12
+    assert crc8_autosar(b"\xf2\x01\x83") == 0xC2
+    assert crc8_autosar(b"\xff\xff\xff\xff") == 0x6C
+
+
+def test_protect_definition() -> None:
+    data = protect("HostCommand", {"Target": 1, "Command": 1, "Seq": 7, "Arg": 250}, 5)
+    assert len(data) == 8
+    assert data[1] & 0x0F == 5 and data[1] >> 4 == 1
+    assert data[0] == crc8_autosar(bytes([0x10, 0]) + data[1:])
+    assert check((0x010, data)) is Verdict.OK
+    msg = can.Message(arbitration_id=0x010, data=data, is_extended_id=False)
+    assert check(msg) is Verdict.OK
+
+
+def test_check_rejects_bad_crc_and_length_and_wrong_id() -> None:
+    data = bytearray(protect("ClampState_N1", {"State": 3, "PadContact": 7, "ClosedSw": 1,
+                                               "OpenSw": 0, "Release": 0, "ReqSeq": 1,
+                                               "TimeInState_ms": 10}, 1))
+    for i in range(len(data)):
+        for bit in range(8):
+            bad = bytearray(data)
+            bad[i] ^= 1 << bit
+            assert check((0x031, bytes(bad))) is Verdict.BAD_CRC
+    assert check((0x031, bytes(data[:-1]))) is Verdict.BAD_LENGTH
+    assert check((0x031, bytes(data) + b"\0")) is Verdict.BAD_LENGTH
+    # the same payload under the other node's id: its data id differs, so the CRC fails
+    assert check((0x032, bytes(data))) is Verdict.BAD_CRC
+    assert check((0x081, bytes(8))) is Verdict.NOT_PROTECTED
+    assert check((0x3FF, bytes(8))) is Verdict.UNKNOWN_ID
+
+
+def test_protect_refuses_unprotected_and_out_of_range() -> None:
+    with pytest.raises(ValueError):
+        protect("Heartbeat_N1", {}, 0)
+    with pytest.raises(Exception, match="Leg1Set"):
+        protect("SimLegSet123_N1", {"Enable": 1, "Leg1Set_10um": 10, "Leg2Set_10um": 40000,
+                                    "Leg3Set_10um": 40000}, 0)
+
+
+def test_counter_checker() -> None:
+    c = CounterChecker(max_delta=2)
+    assert c.update(3) is Verdict.INITIAL
+    assert c.update(4) is Verdict.OK
+    assert c.update(4) is Verdict.REPEATED
+    assert c.update(6) is Verdict.OK
+    assert c.update(10) is Verdict.WRONG_SEQUENCE  # too many lost: rejected, new reference
+    assert c.update(11) is Verdict.OK
+    assert c.update(15) is Verdict.WRONG_SEQUENCE
+    assert c.update(0) is Verdict.OK  # wrap-around
+    assert c.update(15) is Verdict.WRONG_SEQUENCE  # stale (delta 15)
+    c.reset()
+    assert c.update(9) is Verdict.INITIAL
+    with pytest.raises(ValueError):
+        CounterChecker(max_delta=15)
+
+
+@given(st.integers(1, 14), st.integers(0, 15), st.lists(st.integers(0, 15), max_size=40))
+def test_counter_checker_properties(max_delta: int, first: int, seq: list[int]) -> None:
+    c = CounterChecker(max_delta)
+    assert c.update(first) is Verdict.INITIAL
+    last = first
+    for value in seq:
+        verdict = c.update(value)
+        delta = (value - last) % 16
+        if delta == 0:
+            assert verdict is Verdict.REPEATED
+        elif delta <= max_delta:
+            assert verdict is Verdict.OK
+            last = value
+        else:
+            assert verdict is Verdict.WRONG_SEQUENCE
+            last = value
+
+
+def test_receiver_and_sender() -> None:
+    tx = E2ESender()
+    rx = E2EReceiver()
+    payload = {"Request": 1, "Seq": 9}
+    frames = [tx.protect("ClampRequest_N1", payload) for _ in range(20)]
+    assert [f[1] & 0xF for f in frames] == [i % 16 for i in range(20)]
+    assert rx.receive((0x021, frames[0])) is Verdict.INITIAL
+    assert rx.receive((0x021, frames[1])) is Verdict.OK
+    assert rx.receive((0x021, frames[1])) is Verdict.REPEATED  # replayed
+    bad = bytes([frames[2][0] ^ 0xFF]) + frames[2][1:]
+    assert rx.receive((0x021, bad)) is Verdict.BAD_CRC  # does not move the state
+    assert rx.receive((0x021, frames[2])) is Verdict.OK
+    assert rx.receive((0x021, frames[0])) is Verdict.WRONG_SEQUENCE  # stale, 14 behind
+    assert rx.receive((0x021, frames[1])) is Verdict.OK
+    assert rx.receive((0x081, bytes(8))) is Verdict.NOT_PROTECTED
+    rx.reset()
+    assert rx.receive((0x021, frames[5])) is Verdict.INITIAL
+
+
+@settings(max_examples=200)
+@given(st.integers(1, 255), st.binary(min_size=2, max_size=8), st.integers(0, 15))
+def test_protect_bytes_properties(data_id: int, payload: bytes, counter: int) -> None:
+    out = protect_bytes(data_id, payload, counter)
+    assert out[1] & 0xF == counter
+    assert out[1] >> 4 == payload[1] >> 4
+    assert out[2:] == payload[2:]
+    assert out[0] == e2e_crc(data_id, out)
+    # the CRC does not depend on what byte 0 held
+    assert protect_bytes(data_id, bytes([out[0] ^ 0x5A]) + out[1:], counter) == out

@@ -59,8 +59,8 @@ int rc_fit_circle3(const rc_robot_t *robot, const int32_t d_um[RC_SENSORS], rc_f
     }
     int64_t dy_q8 = rc_div_scaled(ny, det, 8u);
     int64_t u_q22 = rc_div_scaled(nu, det, 22u);
-    int64_t dx_q8 = rc_mul64x32_shr(u_q22, RC_INV_SQRT3_Q31, 45u);
-    int64_t dx_um = rc_mul64x32_shr(u_q22, RC_INV_SQRT3_Q31, 53u);
+    int64_t dx_q8 = rc_mul64x32_shr_inl(u_q22, RC_INV_SQRT3_Q31, 45u);
+    int64_t dx_um = rc_mul64x32_shr_inl(u_q22, RC_INV_SQRT3_Q31, 53u);
     int64_t dy_um = rc_div_round(ny, det);
     int64_t ex = dx_q8;
     int64_t ey = r1 * 256 - dy_q8;

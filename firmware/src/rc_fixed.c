@@ -1,25 +1,52 @@
 /* ringclimb firmware core — fixed-point arithmetic (see rc_fixed.h). */
 #include "rc_fixed.h"
 
+/* floor(sqrt(h)) for h in [2^30, 2^32): integer Newton from above, started on the tangent of
+ * sqrt at 2^30 (an upper bound: sqrt is concave); 3-4 hardware divisions. */
+static uint32_t rc_isqrt32_norm(uint32_t h)
+{
+    uint32_t y = 32768u + ((h - 0x40000000u) >> 16) + 1u;
+    for (int i = 0; i < 8; ++i) {
+        uint32_t z = (y + h / y) >> 1;
+        if (z >= y) {
+            break;
+        }
+        y = z;
+    }
+    return y;
+}
+
+static unsigned rc_clz64(uint64_t x)
+{
+    uint32_t hi = (uint32_t)(x >> 32);
+    return hi != 0u ? (unsigned)__builtin_clz(hi) : 32u + (unsigned)__builtin_clz((uint32_t)x);
+}
+
 uint32_t rc_isqrt64_floor(uint64_t x)
 {
-    /* Digit-by-digit (base 4) square root: 32 iterations, no division. */
-    uint64_t rem = x;
-    uint64_t root = 0;
-    uint64_t bit = (uint64_t)1 << 62;
-    while (bit > rem && bit != 0u) {
-        bit >>= 2;
+    /* Estimate, then make it exact: normalise x by an even shift into [2^62, 2^64), take the
+     * 16-bit root s of the top word and one Taylor step for the next 16 bits (within a few
+     * units of the root), then step the estimate until r^2 <= xn < (r+1)^2.  The result is
+     * floor(sqrt(xn)) shifted back, which is floor(sqrt(x)). */
+    if (x == 0u) {
+        return 0u;
     }
-    while (bit != 0u) {
-        if (rem >= root + bit) {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
+    unsigned z = rc_clz64(x) & ~1u;
+    uint64_t xn = x << z;
+    uint32_t h = (uint32_t)(xn >> 32);
+    uint32_t s = rc_isqrt32_norm(h);
+    uint32_t rem = h - s * s; /* 0 .. 2 s */
+    uint64_t r = ((uint64_t)s << 16) + (((uint64_t)rem << 15) / s);
+    if (r > 0xFFFFFFFFu) {
+        r = 0xFFFFFFFFu;
     }
-    return (uint32_t)root;
+    while (r * r > xn) {
+        --r;
+    }
+    while (r < 0xFFFFFFFFu && (r + 1u) * (r + 1u) <= xn) {
+        ++r;
+    }
+    return (uint32_t)(r >> (z / 2u));
 }
 
 uint32_t rc_isqrt64(uint64_t x)
@@ -49,49 +76,9 @@ int64_t rc_div_round(int64_t num, int64_t den)
     return neg ? -(int64_t)q : (int64_t)q;
 }
 
-int64_t rc_shr_round(int64_t x, unsigned s)
-{
-    uint64_t half = (uint64_t)1 << (s - 1u);
-    if (x >= 0) {
-        return (int64_t)(((uint64_t)x + half) >> s);
-    }
-    return -(int64_t)(((uint64_t)0 - (uint64_t)x + half) >> s);
-}
-
-int32_t rc_sat32(int64_t x)
-{
-    if (x > INT32_MAX) {
-        return INT32_MAX;
-    }
-    if (x < INT32_MIN) {
-        return INT32_MIN;
-    }
-    return (int32_t)x;
-}
-
 int64_t rc_mul64x32_shr(int64_t a, int32_t b, unsigned s)
 {
-    /* Work on magnitudes, exact 96-bit product as hi*2^32 + lo, then round and shift. */
-    bool neg = (a < 0) != (b < 0);
-    uint64_t ua = a < 0 ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
-    uint64_t ub = b < 0 ? (uint64_t)0 - (uint64_t)(int64_t)b : (uint64_t)(int64_t)b;
-    uint64_t lo = (ua & 0xFFFFFFFFu) * ub;           /* < 2^64 */
-    uint64_t hi = (ua >> 32) * ub;                    /* < 2^63 */
-    /* add the rounding half 2^(s-1) */
-    uint64_t half_lo = s <= 32u ? ((uint64_t)1 << (s - 1u)) : 0u;
-    uint64_t half_hi = s > 32u ? ((uint64_t)1 << (s - 33u)) : 0u;
-    uint64_t lo2 = lo + half_lo;
-    hi += half_hi + (lo2 < lo ? ((uint64_t)1 << 32) : 0u);
-    hi += lo2 >> 32;
-    lo2 &= 0xFFFFFFFFu;
-    /* value = hi * 2^32 + lo2 */
-    uint64_t q;
-    if (s >= 32u) {
-        q = hi >> (s - 32u);
-    } else {
-        q = (hi << (32u - s)) | (lo2 >> s);
-    }
-    return neg ? -(int64_t)q : (int64_t)q;
+    return rc_mul64x32_shr_inl(a, b, s);
 }
 
 #define RC_UDEG_TURN 360000000LL

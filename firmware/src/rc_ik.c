@@ -10,6 +10,7 @@ typedef struct {
     int32_t rb_um[RC_LEGS][3]; /* R b_i, µm */
     uint64_t s_q16[RC_LEGS];   /* |v_i|^2 in (1/256 µm)^2 */
     int32_t len_q8[RC_LEGS];
+    int32_t len_um[RC_LEGS];
 } rc_legs_t;
 
 static bool rc_pose_in_domain(const rc_pose_t *pose)
@@ -44,7 +45,9 @@ static void rc_leg_vectors(const rc_robot_t *robot, const rc_pose_t *pose, rc_le
             s += (uint64_t)(v * v);
         }
         legs->s_q16[i] = s;
-        legs->len_q8[i] = (int32_t)rc_isqrt64(s);
+        uint32_t r = rc_isqrt64_floor(s);
+        legs->len_q8[i] = (int32_t)rc_isqrt64_round_from_floor(s, r);
+        legs->len_um[i] = rc_round_sqrt_q16_from_floor(s, r);
     }
 }
 
@@ -55,43 +58,79 @@ static void rc_leg_vectors(const rc_robot_t *robot, const rc_pose_t *pose, rc_le
 #define RC_GUARD_ABS_MARGIN 64
 #define RC_GUARD_ENTRY_MAX (((int64_t)1 << 31) - 1) /* PD Schur complements stay below 2^30 */
 
-/* Symmetric 6x6 product c = a * a (a symmetric), Q30 in and out. */
-static void rc_sym_square(const int64_t a[6][6], int64_t c[6][6])
+/* Entry (i, j) of a * a / 2^30, rounded, for a symmetric with |entries| < 2^31 (|acc| < 6 * 2^62
+ * is not reached: the callers' entries are below 2^30 + 2, so |acc| < 6 * 2^61). */
+static int64_t rc_sym_sq_entry(const int32_t a[6][6], int i, int j)
 {
-    for (int i = 0; i < 6; ++i) {
-        for (int j = 0; j <= i; ++j) {
-            int64_t acc = 0;
-            for (int k = 0; k < 6; ++k) {
-                acc += a[i][k] * a[k][j];
-            }
-            c[i][j] = rc_shr_round(acc, 30u);
-            c[j][i] = c[i][j];
-        }
+    int64_t acc = 0;
+    for (int k = 0; k < 6; ++k) {
+        acc += (int64_t)a[i][k] * a[k][j];
     }
+    return rc_shr_round(acc, 30u);
 }
 
-/* Shift a symmetric PSD matrix right by an even amount so its largest diagonal is < 2^30; return
- * the shift.  (For a PSD matrix every entry is bounded by the largest diagonal.) */
-static unsigned rc_sym_normalise(int64_t a[6][6])
+/* The even shift that brings dmax below 2^30 (rc_sym_normalise's rule). */
+static unsigned rc_norm_shift(int64_t dmax)
 {
-    int64_t dmax = 0;
-    for (int i = 0; i < 6; ++i) {
-        if (a[i][i] > dmax) {
-            dmax = a[i][i];
-        }
-    }
     unsigned sh = 0;
     while ((dmax >> sh) >= ((int64_t)1 << 30)) {
         sh += 2u;
     }
-    if (sh > 0u) {
-        for (int i = 0; i < 6; ++i) {
-            for (int j = 0; j < 6; ++j) {
-                a[i][j] = rc_shr_round(a[i][j], sh);
+    return sh;
+}
+
+static int32_t rc_norm_entry(int64_t v, unsigned sh)
+{
+    return (int32_t)(sh > 0u ? rc_shr_round(v, sh) : v);
+}
+
+/* s = bound / cond_max^2 rounded up, plus margins for the rounding of M (relative 2^-16 on the
+ * bound, RC_GUARD_ABS_MARGIN absolute). */
+static int64_t rc_guard_shift(uint64_t bound_q30, uint64_t cond_max_sq)
+{
+    bound_q30 += (bound_q30 >> 16) + 1u;
+    return (int64_t)((bound_q30 + cond_max_sq - 1u) / cond_max_sq) + RC_GUARD_ABS_MARGIN;
+}
+
+/* Is M - s I positive definite?  Symmetric Gaussian elimination on a copy; every pivot must
+ * exceed RC_GUARD_PIVOT_EPS. */
+static bool rc_guard_pd(const int32_t m_in[6][6], int64_t s)
+{
+    int32_t m[6][6];
+    for (int i = 0; i < 6; ++i) {
+        for (int j = 0; j < 6; ++j) {
+            m[i][j] = m_in[i][j];
+        }
+        int64_t d = (int64_t)m[i][i] - s;
+        if (d <= RC_GUARD_PIVOT_EPS) {
+            return false; /* a diagonal entry is an upper bound of the pivots to come */
+        }
+        m[i][i] = (int32_t)d;
+    }
+    for (int k = 0; k < 6; ++k) {
+        int64_t piv = m[k][k];
+        if (piv <= RC_GUARD_PIVOT_EPS) {
+            return false;
+        }
+        uint64_t inv = ((uint64_t)1 << 62) / (uint64_t)piv; /* < 2^58 */
+        for (int i = k + 1; i < 6; ++i) {
+            /* l = m_ik / piv in Q30 */
+            int64_t l = rc_mul64x32_shr_inl((int64_t)inv, (int32_t)m[i][k], 32u);
+            for (int j = k + 1; j <= i; ++j) {
+                /* l usually fits 32 bits: then one 32x32 product (exact either way) */
+                int64_t prod = (l >= INT32_MIN && l <= INT32_MAX)
+                                   ? rc_shr_round((int64_t)(int32_t)l * m[j][k], 30u)
+                                   : rc_mul64x32_shr_inl(l, (int32_t)m[j][k], 30u);
+                int64_t v = m[i][j] - prod;
+                if (v >= RC_GUARD_ENTRY_MAX || v <= -RC_GUARD_ENTRY_MAX) {
+                    return false; /* cannot happen for a positive definite matrix */
+                }
+                m[i][j] = (int32_t)v;
+                m[j][i] = (int32_t)v;
             }
         }
     }
-    return sh;
+    return true;
 }
 
 static int rc_guard_from_legs(const rc_robot_t *robot, const rc_legs_t *legs)
@@ -102,7 +141,7 @@ static int rc_guard_from_legs(const rc_robot_t *robot, const rc_legs_t *legs)
         uint64_t inv = ((uint64_t)1 << 62) / (uint64_t)legs->len_q8[i]; /* len >= leg_min */
         q30_t u[3];
         for (int c = 0; c < 3; ++c) {
-            u[c] = (q30_t)rc_mul64x32_shr((int64_t)inv, (int32_t)legs->v_q8[i][c], 32u);
+            u[c] = (q30_t)rc_mul64x32_shr_inl((int64_t)inv, (int32_t)legs->v_q8[i][c], 32u);
         }
         const int32_t *rb = legs->rb_um[i];
         int64_t lin[3];
@@ -118,30 +157,69 @@ static int rc_guard_from_legs(const rc_robot_t *robot, const rc_legs_t *legs)
             jac[i][3 + c] = (int32_t)rc_shr_round(ang[c], 20u);
         }
     }
-    /* M = J'^T J', then normalised to Q30 with its largest diagonal in [2^28, 2^30). */
-    int64_t m[6][6];
+    /* M = J'^T J', then normalised to Q30 with its largest diagonal in [2^28, 2^30): the
+     * diagonal first (it fixes the shift), then every entry shifted as it is formed.  For a PSD
+     * matrix |m_ab| <= max diagonal, so the normalised entries fit int32. */
+    int64_t d[6];
+    int64_t dmax = 0;
     for (int a = 0; a < 6; ++a) {
-        for (int b = 0; b <= a; ++b) {
-            int64_t acc = 0;
-            for (int i = 0; i < RC_LEGS; ++i) {
-                acc += (int64_t)jac[i][a] * jac[i][b];
-            }
-            m[a][b] = acc;
-            m[b][a] = acc;
+        int64_t acc = 0;
+        for (int i = 0; i < RC_LEGS; ++i) {
+            acc += (int64_t)jac[i][a] * jac[i][a];
+        }
+        d[a] = acc;
+        if (acc > dmax) {
+            dmax = acc;
         }
     }
-    (void)rc_sym_normalise(m);
-    /* Upper bound of lambda_max(M): ||M^4||_F^(1/4).  M2 = M^2 / 2^sh2 keeps Q30 headroom. */
-    int64_t m2[6][6];
-    int64_t m4[6][6];
-    rc_sym_square(m, m2);
-    unsigned sh2 = rc_sym_normalise(m2);
-    rc_sym_square(m2, m4);
+    unsigned sh = rc_norm_shift(dmax);
+    int32_t m[6][6];
+    for (int a = 0; a < 6; ++a) {
+        for (int b = 0; b <= a; ++b) {
+            int64_t acc = d[a];
+            if (b != a) {
+                acc = 0;
+                for (int i = 0; i < RC_LEGS; ++i) {
+                    acc += (int64_t)jac[i][a] * jac[i][b];
+                }
+            }
+            m[a][b] = rc_norm_entry(acc, sh);
+            m[b][a] = m[a][b];
+        }
+    }
+    /* Stage 1, cheap: lambda_max <= trace(M).  Certifies the common, well-conditioned pose. */
+    uint64_t t2 = (uint64_t)robot->cond_max * (uint64_t)robot->cond_max;
+    uint64_t trace_q30 = 0;
+    for (int i = 0; i < 6; ++i) {
+        trace_q30 += (uint64_t)m[i][i];
+    }
+    if (rc_guard_pd(m, rc_guard_shift(trace_q30, t2))) {
+        return RC_OK;
+    }
+    /* Stage 2, tight: lambda_max <= ||M^4||_F^(1/4).  M2 = M^2 / 2^sh2 keeps Q30 headroom. */
+    int64_t d2[6];
+    int64_t d2max = 0;
+    for (int i = 0; i < 6; ++i) {
+        d2[i] = rc_sym_sq_entry(m, i, i);
+        if (d2[i] > d2max) {
+            d2max = d2[i];
+        }
+    }
+    unsigned sh2 = rc_norm_shift(d2max);
+    int32_t m2[6][6];
+    for (int i = 0; i < 6; ++i) {
+        for (int j = 0; j <= i; ++j) {
+            m2[i][j] = rc_norm_entry(i == j ? d2[i] : rc_sym_sq_entry(m, i, j), sh2);
+            m2[j][i] = m2[i][j];
+        }
+    }
+    /* ||M4||_F^2 over all 36 entries (the off-diagonal ones twice), M4 never stored */
     uint64_t f = 0;
     for (int i = 0; i < 6; ++i) {
-        for (int j = 0; j < 6; ++j) {
-            int64_t e = rc_shr_round(m4[i][j], 4u); /* Q26, |e| < 2^29 */
-            f += (uint64_t)(e * e);                 /* Q52 */
+        for (int j = 0; j <= i; ++j) {
+            int64_t e = rc_shr_round(rc_sym_sq_entry(m2, i, j), 4u); /* Q26, |e| < 2^29 */
+            uint64_t e2 = (uint64_t)(e * e);                         /* Q52 */
+            f += i == j ? e2 : 2u * e2;
         }
     }
     /* Each root rounded up so the bound stays an upper bound. */
@@ -150,33 +228,7 @@ static int rc_guard_from_legs(const rc_robot_t *robot, const rc_legs_t *legs)
     uint64_t f3 = (uint64_t)rc_isqrt64_floor(f2 << 26) + 1u;    /* ^(1/4), Q26 */
     /* lambda_up(M) = f3 * 2^(sh2/2), in Q30: */
     uint64_t lam_q30 = (f3 << 4) << (sh2 / 2u);
-    lam_q30 += (lam_q30 >> 16) + 1u; /* margin for the rounding of M, M2 and M4 */
-    uint64_t t2 = (uint64_t)robot->cond_max * (uint64_t)robot->cond_max;
-    int64_t s = (int64_t)((lam_q30 + t2 - 1u) / t2) + RC_GUARD_ABS_MARGIN;
-    /* Prove M - s I positive definite by symmetric Gaussian elimination. */
-    for (int i = 0; i < 6; ++i) {
-        m[i][i] -= s;
-    }
-    for (int k = 0; k < 6; ++k) {
-        int64_t piv = m[k][k];
-        if (piv <= RC_GUARD_PIVOT_EPS) {
-            return RC_ERR_SINGULAR;
-        }
-        uint64_t inv = ((uint64_t)1 << 62) / (uint64_t)piv; /* < 2^58 */
-        for (int i = k + 1; i < 6; ++i) {
-            /* l = m_ik / piv in Q30 */
-            int64_t l = rc_mul64x32_shr((int64_t)inv, (int32_t)m[i][k], 32u);
-            for (int j = k + 1; j <= i; ++j) {
-                int64_t v = m[i][j] - rc_mul64x32_shr(l, (int32_t)m[j][k], 30u);
-                if (v >= RC_GUARD_ENTRY_MAX || v <= -RC_GUARD_ENTRY_MAX) {
-                    return RC_ERR_SINGULAR; /* cannot happen for a positive definite matrix */
-                }
-                m[i][j] = v;
-                m[j][i] = v;
-            }
-        }
-    }
-    return RC_OK;
+    return rc_guard_pd(m, rc_guard_shift(lam_q30, t2)) ? RC_OK : RC_ERR_SINGULAR;
 }
 
 int rc_ik(const rc_robot_t *robot, const rc_pose_t *pose, rc_ik_out_t *out)
@@ -195,7 +247,7 @@ int rc_ik(const rc_robot_t *robot, const rc_pose_t *pose, rc_ik_out_t *out)
     rc_legs_t legs;
     rc_leg_vectors(robot, pose, &legs);
     for (int i = 0; i < RC_LEGS; ++i) {
-        out->len_um[i] = rc_round_sqrt_q16(legs.s_q16[i]);
+        out->len_um[i] = legs.len_um[i];
         out->len_q8[i] = legs.len_q8[i];
     }
     /* 1. stroke, exact for the held leg vector */

@@ -12,12 +12,14 @@
  *   4. singularity guard: certified cond(J) < cond_max     (RC_ERR_SINGULAR, leg = -1)
  *
  * Singularity guard. J is the homogenised leg Jacobian, row i = [u_i, (R b_i x u_i) / r_joint].
- * With M = J^T J (normalised), the guard takes an upper bound of lambda_max(M) from the Frobenius
- * norm of M^4 (lambda_max^4 <= ||M^4||_F), sets s = bound / cond_max^2 (rounded up), and proves
- * M - s I positive definite by symmetric elimination (every pivot > eps).  Success certifies
- * lambda_min > lambda_max / cond_max^2, i.e. cond(J) < cond_max, so the verdict is conservative
- * against the float reference; it may refuse poses whose true condition number lies within a factor
- * 6^(1/16) ~ 1.12 below the threshold (the looseness of the M^4 bound), never accept one above.
+ * With M = J^T J (normalised), the guard takes an upper bound of lambda_max(M), sets
+ * s = bound / cond_max^2 (rounded up, plus rounding margins), and proves M - s I positive definite
+ * by symmetric elimination (every pivot > eps).  Success certifies lambda_min > lambda_max /
+ * cond_max^2, i.e. cond(J) < cond_max, so the verdict is conservative against the float
+ * reference.  Two bounds are tried in turn: trace(M) (cheap, certifies well-conditioned poses),
+ * then ||M^4||_F^(1/4) (tight).  A pose is refused only when the tight bound fails, so the guard
+ * may refuse poses whose true condition number lies within a factor 6^(1/16) ~ 1.12 below the
+ * threshold (the looseness of the M^4 bound), and never accepts one above it.
  */
 #ifndef RC_IK_H
 #define RC_IK_H

@@ -87,6 +87,12 @@ int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *ha
     node->tx_frames = 0;
     node->tx_errors = 0;
     (void)rc_e2e_rx_init(&node->rx_command, RC_E2E_MAX_DELTA);
+    node->last_command_ms = 0;
+    node->have_last_command = false;
+    node->last_seq = 0;
+    node->last_cmd = RC_CMD_NONE;
+    node->last_result = RC_RES_OK;
+    node->last_detail = 0;
     rc_e2e_tx_init(&node->tx_ack);
     return RC_OK;
 }
@@ -273,6 +279,11 @@ static void rc_node_rx_command(rc_node_t *node, uint32_t can_id, const uint8_t *
     struct ringclimb_host_command_t msg;
     /* Every node checks every host command (the host's alive counter runs over all of them,
      * whichever node they address); only then does the target decide who acts. */
+    bool recent = node->have_last_command &&
+                  node->now_ms - node->last_command_ms < RC_COMMAND_SILENCE_MS;
+    if (!recent) {
+        rc_e2e_rx_reset(&node->rx_command); /* a new host session starts its own counter */
+    }
     int rc = rc_e2e_rx_check(&node->rx_command, RINGCLIMB_HOST_COMMAND_E2E_DATA_ID, data, len,
                              RINGCLIMB_HOST_COMMAND_LENGTH);
     if (rc == RC_E2E_ERR_LEN) {
@@ -291,9 +302,16 @@ static void rc_node_rx_command(rc_node_t *node, uint32_t can_id, const uint8_t *
         rc_node_reject(node, can_id, RC_REJ_LENGTH);
         return;
     }
+    node->last_command_ms = node->now_ms;
     if (!rc_target_is_me(node, msg.target)) {
+        node->have_last_command = true;
         return;
     }
+    if (recent && msg.seq == node->last_seq && (rc_cmd_t)msg.command == node->last_cmd) {
+        rc_node_send_ack(node, msg.seq, node->last_cmd, node->last_result, node->last_detail);
+        return; /* a retry of the command just executed */
+    }
+    node->have_last_command = true;
     if (!ringclimb_host_command_command_is_in_range(msg.command)) {
         rc_node_reject(node, can_id, RC_REJ_RANGE);
         rc_node_send_ack(node, msg.seq, (rc_cmd_t)msg.command, RC_RES_UNKNOWN_COMMAND, 0);
@@ -301,6 +319,10 @@ static void rc_node_rx_command(rc_node_t *node, uint32_t can_id, const uint8_t *
     }
     uint16_t detail;
     rc_result_t res = rc_node_command(node, (rc_cmd_t)msg.command, msg.arg, &detail);
+    node->last_seq = msg.seq;
+    node->last_cmd = (rc_cmd_t)msg.command;
+    node->last_result = res;
+    node->last_detail = detail;
     rc_node_send_ack(node, msg.seq, (rc_cmd_t)msg.command, res, detail);
 }
 

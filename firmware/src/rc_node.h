@@ -7,6 +7,11 @@
  * simulated-clock mode the plant's SimTick frames carry the time and each one is answered with a
  * SimStepDone once the node's step is complete (lock-step).
  *
+ * Host commands: each host process starts its own alive counter, so the command freshness state
+ * is reset after RC_COMMAND_SILENCE_MS without a valid command (the next frame is then taken as
+ * initial); a command repeating the last Seq within that time is a retry and is re-acknowledged
+ * with the first result, not executed again.
+ *
  * Received frames addressed to this node are validated (length, E2E CRC and alive counter where
  * the protocol protects the message, target, value ranges, state); a failed check increments
  * rx_rejected, records the reason, and changes nothing else.
@@ -106,7 +111,8 @@ enum {
     RC_FAULT_ESTOP = 1u << 10,
 };
 
-#define RC_CLIMB_MAX_MM 20000 /* largest climb/descend distance a command may ask for */
+#define RC_CLIMB_MAX_MM 20000
+#define RC_COMMAND_SILENCE_MS 1000u /* largest climb/descend distance a command may ask for */
 
 typedef struct {
     void *ctx;
@@ -144,6 +150,12 @@ typedef struct {
     uint32_t tx_errors;
     /* end-to-end state */
     rc_e2e_rx_t rx_command;
+    uint32_t last_command_ms; /* when the last valid host command arrived */
+    bool have_last_command;
+    uint8_t last_seq;         /* its Seq, command and result: a retry is re-acked, not re-run */
+    rc_cmd_t last_cmd;
+    rc_result_t last_result;
+    uint16_t last_detail;
     rc_e2e_tx_t tx_ack;
 } rc_node_t;
 

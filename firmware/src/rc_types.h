@@ -33,6 +33,7 @@ enum {
     RC_ERR_JOINT_B = -13,     /* contour: leg too far from ring B's normal */
     RC_ERR_SINGULAR = -14,    /* contour: configuration too close to a singularity */
     RC_ERR_SYNTAX = -20,      /* console: malformed command or argument */
+    /* -30..-34 are RC_E2E_ERR_* (rc_e2e.h), -40..-41 RC_PARAM_ERR_* (rc_params.h) */
 };
 
 #define RC_LEGS 6

@@ -25,6 +25,7 @@ typedef struct {
     int console_in;
     int console_out;
     bool console_is_pty;
+    int console_slave; /* our own handle on the pty's slave side (kept open) */
     const char *params_path;
     can_io_t can;
     bool have_can;
@@ -103,16 +104,20 @@ static int open_pty(app_t *app)
         perror("ringfw: ptsname");
         return -1;
     }
-    /* raw mode from the start, on the slave side, so no line discipline touches the bytes */
+    /* raw mode from the start, on the slave side, so no line discipline touches the bytes.  The
+     * slave stays open in this process: the master then never reports a hang-up while no client
+     * has the port open, and clients may come and go. */
     int slave = open(name, O_RDWR | O_NOCTTY);
-    if (slave >= 0) {
-        struct termios tio;
-        if (tcgetattr(slave, &tio) == 0) {
-            cfmakeraw(&tio);
-            (void)tcsetattr(slave, TCSANOW, &tio);
-        }
-        close(slave);
+    if (slave < 0) {
+        perror("ringfw: pty slave");
+        return -1;
     }
+    struct termios tio;
+    if (tcgetattr(slave, &tio) == 0) {
+        cfmakeraw(&tio);
+        (void)tcsetattr(slave, TCSANOW, &tio);
+    }
+    app->console_slave = slave;
     (void)fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
     printf("console: %s\n", name);
     fflush(stdout);
@@ -253,14 +258,12 @@ int main(int argc, char **argv)
             ssize_t n = read(app.console_in, buf, sizeof buf);
             if (n > 0) {
                 rc_console_feed(&app.con, buf, (size_t)n);
-            } else if (n == 0 || (errno != EAGAIN && errno != EINTR && errno != EIO)) {
+            } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
                 if (!app.console_is_pty) {
                     break; /* end of input: done */
                 }
-            } else if (errno == EIO && app.console_is_pty) {
-                /* no one has the pty open right now: wait for a client */
-                struct timespec ts = {0, 20 * 1000 * 1000};
-                nanosleep(&ts, NULL);
+                console_open = false; /* a broken pty: keep serving the bus */
+                fprintf(stderr, "ringfw: console closed (%s)\n", n == 0 ? "eof" : strerror(errno));
             }
         }
         if (!sim) {

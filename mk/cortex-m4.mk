@@ -27,9 +27,14 @@ QEMU_ARM     ?= qemu-system-arm
 CM4_DIR      := $(BUILD)/cortex-m4
 CM4_PORT     := firmware/port/cortex-m4
 CM4_ARCH     := -mcpu=cortex-m4 -mthumb -mfloat-abi=soft
+# The per-interval kernels are built for speed, everything else (console, protocol, gait
+# sequencing, generated pack/unpack) for size: the node must fit 32 KiB of flash.
 CM4_OPT      ?= -O2
-CM4_CFLAGS   := $(CORE_FLAGS) $(CM4_ARCH) $(CM4_OPT) -g -ffunction-sections -fdata-sections \
+CM4_OPT_SIZE ?= -Os
+CM4_HOT      := rc_fixed rc_vec rc_fit rc_ik rc_pose rc_centring
+CM4_BASE     := $(CORE_FLAGS) $(CM4_ARCH) -g -ffunction-sections -fdata-sections \
                 -fstack-usage -fcallgraph-info=su
+CM4_CFLAGS   := $(CM4_BASE) $(CM4_OPT)
 CM4_PFLAGS   := $(CM4_CFLAGS) -I$(CM4_PORT)
 CM4_LDFLAGS  := $(CM4_ARCH) -nostdlib -nostartfiles -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
                 -T $(CM4_PORT)/mps2-an386.ld
@@ -63,10 +68,10 @@ firmware-cortex-m4: $(CM4_IMAGES) $(CM4_DIR)/symbols.txt $(CM4_DIR)/sizes.txt
 # ---------------------------------------------------------------- compile
 $(CM4_DIR)/obj/firmware/src/%.o: firmware/src/%.c $(CORE_HDR) mk/cortex-m4.mk
 	@mkdir -p $(@D)
-	$(ARM_CC) $(CM4_CFLAGS) -c $< -o $@
+	$(ARM_CC) $(CM4_BASE) $(if $(filter $(CM4_HOT),$*),$(CM4_OPT),$(CM4_OPT_SIZE)) -c $< -o $@
 $(CM4_DIR)/obj/firmware/gen/%.o: firmware/gen/%.c $(CORE_HDR) mk/cortex-m4.mk
 	@mkdir -p $(@D)
-	$(ARM_CC) $(CM4_CFLAGS) -c $< -o $@
+	$(ARM_CC) $(CM4_BASE) $(CM4_OPT_SIZE) -c $< -o $@
 $(CM4_DIR)/obj/firmware/test/%.o: firmware/test/%.c $(CORE_HDR) mk/cortex-m4.mk
 	@mkdir -p $(@D)
 	$(ARM_CC) $(CM4_CFLAGS) -c $< -o $@

@@ -94,8 +94,16 @@ def test_status_param_and_motion_from_the_cli(setup: Setup) -> None:
     assert out.returncode == 1 and "OUT_OF_RANGE" in out.stderr, out
     out = setup.cli("climb", "300")
     assert out.returncode == 0, out.stderr
+    # without a plant no clamp is ever confirmed: the gait refuses to release anything and
+    # faults within the peer timeout, so a second climb finds it busy or faulted
     out = setup.cli("climb", "300")
-    assert out.returncode == 1 and "BUSY" in out.stderr, out
+    assert out.returncode == 1 and ("BUSY" in out.stderr or "FAULT_ACTIVE" in out.stderr), out
+    time.sleep(0.6)
+    out = setup.cli("status")
+    # faults 1 = PEER_TIMEOUT
+    assert "node 1, state FAULT" in out.stdout and "faults 1," in out.stdout, out.stdout
+    out = setup.cli("resume")
+    assert out.returncode == 0, out.stderr
     out = setup.cli("stop")
     assert out.returncode == 0, out.stderr
 
@@ -118,7 +126,7 @@ def test_console_command_drives_a_node(setup: Setup) -> None:
 
 
 def test_monitor_and_stock_tools_decode_heartbeats(setup: Setup, tmp_path: Path) -> None:
-    out = setup.cli("monitor", "--count", "12", "--hide-sim", timeout=30)
+    out = setup.cli("monitor", "--duration", "1.5", "--only", "Heartbeat*", timeout=30)
     assert out.returncode == 0, out.stderr
     assert "Heartbeat_N1" in out.stdout and "Heartbeat_N2" in out.stdout
     logfile = tmp_path / "pycan.log"

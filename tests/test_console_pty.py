@@ -95,10 +95,18 @@ def test_motion_commands_and_parameter_interlock(node: PtyNode) -> None:
     assert node.ask("climb 0").startswith("err out_of_range")
     assert node.ask("climb 20001").startswith("err out_of_range")
     assert node.ask("climb 1.5").startswith("err bad_number")
-    assert node.ask("climb 300") == "ok climb state=centring"
+    assert node.ask("climb 300") == "ok climb state=releasing"
     assert node.ask("set step_um 20000").startswith("err refused")
     assert node.ask("climb 300").startswith("err busy")
-    assert node.ask("stop") == "ok stop state=stopped"
+    # no plant and no other node: ring B's clamp is never confirmed, so the gait must not
+    # release anything and must end in a reported fault within the peer timeout (500 ms)
+    deadline = time.monotonic() + 3.0
+    while "state=fault" not in (st := node.ask("status")):
+        assert time.monotonic() < deadline, st
+        time.sleep(0.05)
+    assert "gait_fault=peer_timeout" in st and "faults=0x00000001" in st, st
+    assert node.ask("climb 10").startswith("err fault_active")
+    assert node.ask("resume") == "ok resume state=idle"
     assert node.ask("set step_um 20000").startswith("ok step_um=20000")
     assert node.ask("estop") == "ok estop state=estop"
     assert node.ask("climb 10").startswith("err fault_active")

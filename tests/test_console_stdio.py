@@ -7,6 +7,7 @@ import subprocess
 from pathlib import Path
 
 import numpy as np
+from crc import Calculator, Crc16
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -16,6 +17,7 @@ from hil.reference.rotation import euler_zyx_deg
 from hil.robot import UM, Robot
 
 TYPED_TOL_UM = 2.0
+CRC16 = Calculator(Crc16.IBM_3740)
 
 
 def run_console(ringfw: Path, text: bytes, timeout: float = 30.0) -> list[str]:
@@ -128,6 +130,8 @@ def test_line_editing_and_terminators(ringfw: Path) -> None:
 @settings(max_examples=60, deadline=None)
 @given(st.binary(min_size=0, max_size=4000))
 def test_random_bytes_never_hurt_the_console(ringfw: Path, data: bytes) -> None:
-    out = run_console(ringfw, data + b"\nfit 140 140 140\n")
+    # the garbage may have switched machine mode on ("crc on"): leave it, then ask
+    crc_off = b"crc off*%04X" % CRC16.checksum(b"crc off")
+    out = run_console(ringfw, data + b"\n" + crc_off + b"\nfit 140 140 140\n")
     assert out[-1] == "ok dx_um=0 dy_um=0 r_um=100000"
     assert all(line.startswith(("ok", "err")) for line in out)

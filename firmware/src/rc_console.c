@@ -246,6 +246,14 @@ static void rc_cmd_status(rc_console_t *con, int argc, char **argv, rc_text_t *r
     rc_text_int(reply, n->tx_frames);
     rc_text_str(reply, " console_rejected=");
     rc_text_int(reply, con->lines_rejected);
+    if (n->id == 1u) {
+        rc_text_str(reply, " gait=");
+        rc_text_str(reply, rc_gait_state_name(n->gait.state));
+        rc_text_str(reply, " gait_fault=");
+        rc_text_str(reply, rc_gait_fault_name(n->gait.fault));
+        rc_text_str(reply, " intervals=");
+        rc_text_int(reply, n->gait.intervals);
+    }
 }
 
 static void rc_cmd_params(rc_console_t *con, int argc, char **argv, rc_text_t *reply)

@@ -1,6 +1,8 @@
 /* ringclimb firmware core — node: protocol, state and validation (see rc_node.h). */
 #include "rc_node.h"
 
+#include "rc_ring.h"
+
 #include "ringclimb.h"
 #include "ringclimb_e2e_ids.h"
 
@@ -86,6 +88,10 @@ int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *ha
     node->last_reject_id = 0;
     node->tx_frames = 0;
     node->tx_errors = 0;
+    node->pending_cmd = RC_CMD_NONE;
+    node->pending_mm = 0;
+    node->estop = false;
+    rc_ring_init(node);
     (void)rc_e2e_rx_init(&node->rx_command, RC_E2E_MAX_DELTA);
     node->last_command_ms = 0;
     node->have_last_command = false;
@@ -195,34 +201,43 @@ rc_result_t rc_node_command(rc_node_t *node, rc_cmd_t cmd, int32_t arg_mm, uint1
             *detail = (uint16_t)RC_CLIMB_MAX_MM;
             return RC_RES_BAD_ARG;
         }
-        if (node->state == RC_ST_ESTOP || node->state == RC_ST_FAULT) {
+        if (node->estop || node->state == RC_ST_FAULT) {
             return RC_RES_FAULT_ACTIVE;
         }
-        if (rc_node_is_moving(node)) {
+        if (rc_node_is_moving(node) || node->pending_cmd != RC_CMD_NONE) {
             return RC_RES_BUSY;
         }
         node->job = cmd;
         node->job_target_mm = cmd == RC_CMD_HOME ? 0 : arg_mm;
-        node->state = cmd == RC_CMD_HOME ? RC_ST_HOMING : RC_ST_CENTRING;
+        node->pending_cmd = cmd;
+        node->pending_mm = node->job_target_mm;
+        node->state = RC_ST_RELEASING; /* the gait starts by opening the free ring */
         return RC_RES_OK;
     case RC_CMD_STOP:
-        if (node->state == RC_ST_ESTOP || node->state == RC_ST_FAULT) {
+        if (node->estop || node->state == RC_ST_FAULT) {
             return RC_RES_FAULT_ACTIVE;
         }
         node->job = RC_CMD_NONE;
-        node->state = rc_node_is_moving(node) ? RC_ST_STOPPED : node->state;
+        if (node->id == 1u && (rc_node_is_moving(node) || node->pending_cmd != RC_CMD_NONE)) {
+            node->pending_cmd = RC_CMD_STOP; /* the gait finishes the interval and clamps */
+        }
         return RC_RES_OK;
     case RC_CMD_ESTOP:
         node->job = RC_CMD_NONE;
+        node->estop = true;
         node->state = RC_ST_ESTOP;
         node->faults |= RC_FAULT_ESTOP;
+        node->pending_cmd = RC_CMD_ESTOP;
         return RC_RES_OK;
     case RC_CMD_RESUME:
-        if (node->state != RC_ST_ESTOP && node->state != RC_ST_FAULT &&
-            node->state != RC_ST_STOPPED) {
-            return RC_RES_REFUSED_STATE;
+        if (!node->estop && node->state != RC_ST_FAULT && node->state != RC_ST_STOPPED) {
+            /* nothing to resume: idle stays idle; a moving robot is not interrupted */
+            return rc_node_is_moving(node) ? RC_RES_REFUSED_STATE : RC_RES_OK;
         }
+        node->estop = false;
         node->faults = 0;
+        node->pending_cmd = RC_CMD_NONE;
+        rc_gait_resume(&node->gait);
         node->state = RC_ST_IDLE;
         return RC_RES_OK;
     case RC_CMD_REPORT:
@@ -396,6 +411,7 @@ static void rc_node_rx_tick(rc_node_t *node, uint32_t can_id, const uint8_t *dat
     (void)ringclimb_sim_tick_unpack(&tick, data, len);
     node->sim_tick = tick.tick;
     node->now_ms = tick.time_us / 1000u;
+    rc_ring_control(node);
     rc_node_periodic(node);
     struct ringclimb_sim_step_done_n1_t done = {0};
     uint8_t buf[8];
@@ -420,9 +436,12 @@ static void rc_node_rx_clamp_in(rc_node_t *node, uint32_t can_id, const uint8_t 
     }
     node->pad_contact = in.pad_contact;
     if (in.closed_sw != 0u) {
+        /* closed: confirmed only when every pad touches the structure */
         node->clamp = in.pad_contact == 7u ? RC_CLAMP_CLOSED_CONFIRMED : RC_CLAMP_FAULT;
     } else if (in.open_sw != 0u) {
         node->clamp = RC_CLAMP_OPEN;
+    } else {
+        node->clamp = node->io.release ? RC_CLAMP_OPENING : RC_CLAMP_CLOSING;
     }
 }
 
@@ -441,6 +460,8 @@ void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t l
         rc_node_rx_tick(node, can_id, data, len);
     } else if (can_id == RC_NODE_ID(RINGCLIMB_SIM_CLAMP_IN_N1_FRAME_ID, node->id)) {
         rc_node_rx_clamp_in(node, can_id, data, len);
+    } else {
+        (void)rc_ring_rx(node, can_id, data, len);
     }
     /* every other identifier is another participant's traffic */
 }
@@ -451,6 +472,10 @@ void rc_node_step(rc_node_t *node, uint32_t now_ms)
         return; /* time moves with SimTick only */
     }
     node->now_ms = now_ms;
+    if (now_ms - node->io.last_control_ms >= (uint32_t)node->params.v[RC_P_CONTROL_PERIOD_MS]) {
+        node->io.last_control_ms = now_ms;
+        rc_ring_control(node);
+    }
     rc_node_periodic(node);
 }
 

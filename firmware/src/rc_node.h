@@ -20,96 +20,14 @@
 #define RC_NODE_H
 
 #include "rc_e2e.h"
+#include "rc_fit.h"
+#include "rc_gait.h"
+#include "rc_ik.h"
 #include "rc_params.h"
+#include "rc_proto.h"
 #include "rc_robot.h"
 
 #define RC_FW_VERSION "0.1.0"
-
-/* Node states (DBC value table "State"). */
-typedef enum {
-    RC_ST_BOOT = 0,
-    RC_ST_IDLE = 1,
-    RC_ST_CENTRING = 2,
-    RC_ST_MOVING = 3,
-    RC_ST_CLAMPING = 4,
-    RC_ST_RELEASING = 5,
-    RC_ST_HOMING = 6,
-    RC_ST_STOPPED = 7,
-    RC_ST_ESTOP = 8,
-    RC_ST_FAULT = 9,
-} rc_state_t;
-
-/* Host commands (DBC "Command"). */
-typedef enum {
-    RC_CMD_NONE = 0,
-    RC_CMD_CLIMB = 1,
-    RC_CMD_DESCEND = 2,
-    RC_CMD_STOP = 3,
-    RC_CMD_HOME = 4,
-    RC_CMD_ESTOP = 5,
-    RC_CMD_RESUME = 6,
-    RC_CMD_REPORT = 7,
-} rc_cmd_t;
-
-/* Command results (DBC "Result"). */
-typedef enum {
-    RC_RES_OK = 0,
-    RC_RES_REFUSED_STATE = 1,
-    RC_RES_BAD_ARG = 2,
-    RC_RES_UNKNOWN_COMMAND = 3,
-    RC_RES_BUSY = 4,
-    RC_RES_INTERLOCK = 5,
-    RC_RES_FAULT_ACTIVE = 6,
-    RC_RES_NOT_MASTER = 7,
-} rc_result_t;
-
-/* Parameter access status (DBC "Status" of ParamReply). */
-typedef enum {
-    RC_PST_OK = 0,
-    RC_PST_UNKNOWN_ID = 1,
-    RC_PST_OUT_OF_RANGE = 2,
-    RC_PST_READ_ONLY = 3,
-    RC_PST_REFUSED_MOVING = 4,
-    RC_PST_BAD_OP = 5,
-    RC_PST_STORE_FAILED = 6,
-} rc_param_status_t;
-
-/* Reasons a received frame was rejected (DBC "LastReject"). */
-typedef enum {
-    RC_REJ_NONE = 0,
-    RC_REJ_LENGTH = 1,
-    RC_REJ_CRC = 2,
-    RC_REJ_COUNTER = 3,
-    RC_REJ_RANGE = 4,
-    RC_REJ_STATE = 5,
-    RC_REJ_UNKNOWN_ID = 6,
-    RC_REJ_TARGET = 7,
-} rc_reject_t;
-
-/* Clamp states (DBC "Clamp"). */
-typedef enum {
-    RC_CLAMP_UNKNOWN = 0,
-    RC_CLAMP_OPEN = 1,
-    RC_CLAMP_CLOSING = 2,
-    RC_CLAMP_CLOSED_CONFIRMED = 3,
-    RC_CLAMP_OPENING = 4,
-    RC_CLAMP_FAULT = 5,
-} rc_clamp_t;
-
-/* Active-fault bits of the heartbeat (DBC "Faults", FaultBit in protocol/enums.py). */
-enum {
-    RC_FAULT_PEER_TIMEOUT = 1u << 0,
-    RC_FAULT_SENSOR = 1u << 1,
-    RC_FAULT_CLAMP = 1u << 2,
-    RC_FAULT_LEG = 1u << 3,
-    RC_FAULT_IK = 1u << 4,
-    RC_FAULT_INTERLOCK = 1u << 5,
-    RC_FAULT_E2E = 1u << 6,
-    RC_FAULT_PARAM = 1u << 7,
-    RC_FAULT_SIM_TIMEOUT = 1u << 8,
-    RC_FAULT_WATCHDOG = 1u << 9,
-    RC_FAULT_ESTOP = 1u << 10,
-};
 
 #define RC_CLIMB_MAX_MM 20000
 #define RC_COMMAND_SILENCE_MS 1000u /* largest climb/descend distance a command may ask for */
@@ -121,6 +39,56 @@ typedef struct {
     /* Persist the parameter set; NULL when there is no storage. Returns 0 or negative. */
     int (*params_store)(void *ctx, const rc_params_t *params);
 } rc_hal_t;
+
+/* What a node knows of the world (filled from received frames; see rc_ring.c). */
+typedef struct {
+    /* own ultrasonic sensors and the latest fit of them */
+    int32_t us_um[RC_SENSORS];
+    uint8_t us_echo;          /* bit k: sensor k+1 returned an echo */
+    bool us_valid;
+    int fit_code;             /* RC_OK or the fit's error */
+    rc_fit_out_t fit;
+    uint32_t fit_seq;         /* increments with every new fit */
+    uint32_t ticks_since_centring_tx;
+    /* node 1: the legs */
+    int32_t leg_um[RC_LEGS];
+    uint8_t legs_seen;        /* bit 0: legs 1-3 received, bit 1: legs 4-6 */
+    uint32_t legs_ms;
+    /* the other ring's clamp state (E2E protected, fresh within peer_timeout_ms) */
+    rc_e2e_rx_t rx_peer_clamp;
+    rc_clamp_t peer_clamp;
+    uint32_t peer_clamp_ms;
+    bool peer_clamp_seen;
+    /* node 2: the gait master's clamp request (E2E protected) */
+    rc_e2e_rx_t rx_request;
+    uint8_t request;          /* 0 none, 1 close, 2 open */
+    uint32_t request_ms;
+    bool request_seen;
+    /* node 1: ring B's centring, assembled from a Centring_N2 set */
+    int32_t b_set_q8[3];
+    int32_t b_set_us[3];
+    uint8_t b_set_mask;
+    uint8_t b_set_interval;
+    uint8_t b_set_status;
+    int b_fit_code;
+    int32_t b_dx_um;
+    int32_t b_dy_um;
+    uint32_t b_seq;
+    /* own clamp output and its protection */
+    bool release;
+    rc_e2e_tx_t tx_clamp_out;
+    rc_e2e_tx_t tx_clamp_state;
+    rc_e2e_tx_t tx_request;
+    rc_e2e_tx_t tx_legs123;
+    rc_e2e_tx_t tx_legs456;
+    uint8_t request_seq;
+    uint8_t last_request;
+    uint32_t last_clamp_state_ms;
+    uint32_t last_progress_ms;
+    uint32_t last_control_ms;
+    uint32_t clamp_since_ms;
+    rc_clamp_t clamp_reported;
+} rc_ring_io_t;
 
 typedef struct {
     uint8_t id;    /* 1 = ring A (gait master), 2 = ring B */
@@ -137,9 +105,14 @@ typedef struct {
     uint32_t last_heartbeat_ms;
     bool heartbeat_due;
     uint32_t sim_tick;
-    /* the job the host asked for (executed by the gait) */
+    /* the job the host asked for, handed to the gait at the next control step */
     rc_cmd_t job;
     int32_t job_target_mm;
+    rc_cmd_t pending_cmd;
+    int32_t pending_mm;
+    bool estop;
+    rc_ring_io_t io;
+    rc_gait_t gait; /* node 1 only */
     uint32_t interval;
     /* counters */
     uint32_t rx_frames;

@@ -1,0 +1,751 @@
+/* ringclimb firmware core — the gait (see rc_gait.h). */
+#include "rc_gait.h"
+
+#include "rc_fixed.h"
+#include "rc_pose.h"
+
+#define RC_GAIT_MIN_STEP_UM 1000        /* bisection stops at a 1 mm step */
+#define RC_GAIT_BISECT_ITER 6
+#define RC_GAIT_SETTLE_MS 80u           /* a full sensor cycle (3 x 20 ms) plus one period */
+#define RC_GAIT_SETTLE_TIMEOUT_MS 2000u
+#define RC_GAIT_LEG_MARGIN_MS 2000u     /* leg travel time budget beyond distance / speed */
+#define RC_GAIT_TURN_Q30 37480660       /* 2 deg in rad, Q30: the adaptive step's target turn */
+#define RC_GAIT_LATERAL_Q30 287705670   /* tan(15 deg), Q30: largest centring shift per step */
+
+/* ---------------------------------------------------------------- frame helpers */
+
+static void rc_pose_inverse(const rc_pose_t *in, rc_pose_t *out)
+{
+    const q30_t *m = in->r.m;
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            out->r.m[3 * r + c] = m[3 * c + r];
+        }
+    }
+    for (int c = 0; c < 3; ++c) {
+        int64_t acc = (int64_t)m[c] * in->p_um[0] + (int64_t)m[3 + c] * in->p_um[1] +
+                      (int64_t)m[6 + c] * in->p_um[2];
+        out->p_um[c] = (int32_t)-rc_shr_round(acc, 30u);
+    }
+}
+
+/* X' = X Rx(pi) on both rings: p' = F p, R' = F R F with F = diag(1, -1, -1). */
+static void rc_pose_flip(const rc_pose_t *in, rc_pose_t *out)
+{
+    static const int32_t f[3] = {1, -1, -1};
+    for (int r = 0; r < 3; ++r) {
+        out->p_um[r] = f[r] * in->p_um[r];
+        for (int c = 0; c < 3; ++c) {
+            out->r.m[3 * r + c] = f[r] * f[c] * in->r.m[3 * r + c];
+        }
+    }
+}
+
+void rc_gait_phase_pose(const rc_pose_t *pose_ba, rc_ring_t free, rc_pose_t *out)
+{
+    if (free == RC_RING_B) {
+        *out = *pose_ba;
+        return;
+    }
+    rc_pose_t ab;
+    rc_pose_inverse(pose_ba, &ab);
+    rc_pose_flip(&ab, out);
+}
+
+void rc_gait_pose_ba_from_phase(const rc_pose_t *phase_pose, rc_ring_t free, rc_pose_t *out)
+{
+    if (free == RC_RING_B) {
+        *out = *phase_pose;
+        return;
+    }
+    rc_pose_t ab;
+    rc_pose_flip(phase_pose, &ab);
+    rc_pose_inverse(&ab, out);
+}
+
+void rc_gait_phase_robot(const rc_robot_t *robot, rc_ring_t free, rc_robot_t *out)
+{
+    *out = *robot;
+    if (free == RC_RING_B) {
+        return;
+    }
+    for (int i = 0; i < RC_LEGS; ++i) {
+        out->a_um[i][0] = robot->b_um[i][0];
+        out->a_um[i][1] = -robot->b_um[i][1];
+        out->a_um[i][2] = -robot->b_um[i][2];
+        out->b_um[i][0] = robot->a_um[i][0];
+        out->b_um[i][1] = -robot->a_um[i][1];
+        out->b_um[i][2] = -robot->a_um[i][2];
+    }
+}
+
+static void rc_gait_store(const rc_pose_t *pose, rc_gait_pose_rec_t *rec)
+{
+    for (int c = 0; c < 3; ++c) {
+        rec->p_um[c] = pose->p_um[c];
+        rec->x_q30[c] = pose->r.m[3 * c];
+        rec->z_q30[c] = pose->r.m[3 * c + 2];
+    }
+}
+
+static void rc_gait_load(const rc_gait_pose_rec_t *rec, rc_pose_t *pose)
+{
+    int64_t yv[3];
+    q30_t y[3];
+    rc_vec_cross_q30(rec->z_q30, rec->x_q30, yv);
+    if (rc_vec_normalise(yv, y) != RC_OK) {
+        y[0] = 0; /* unreachable: a stored frame is orthonormal */
+        y[1] = RC_Q30_ONE;
+        y[2] = 0;
+    }
+    for (int c = 0; c < 3; ++c) {
+        pose->p_um[c] = rec->p_um[c];
+        pose->r.m[3 * c] = rec->x_q30[c];
+        pose->r.m[3 * c + 1] = y[c];
+        pose->r.m[3 * c + 2] = rec->z_q30[c];
+    }
+}
+
+/* ---------------------------------------------------------------- small helpers */
+
+static int32_t rc_abs32(int32_t v)
+{
+    return v < 0 ? -v : v;
+}
+
+static rc_ring_t rc_other(rc_ring_t r)
+{
+    return r == RC_RING_A ? RC_RING_B : RC_RING_A;
+}
+
+static void rc_gait_enter(rc_gait_t *g, rc_gait_state_t s, uint32_t now_ms)
+{
+    g->state = s;
+    g->t_state_ms = now_ms;
+}
+
+static void rc_gait_fault(rc_gait_t *g, rc_gait_fault_t f, uint32_t now_ms, rc_gait_out_t *out)
+{
+    g->fault = f;
+    g->job = RC_CMD_NONE;
+    out->fault_raised = true;
+    rc_gait_enter(g, RC_GS_FAULT, now_ms);
+}
+
+/* +1 climbing, -1 descending, along the free ring's own normal; flipped for A' (see header). */
+static int32_t rc_gait_sign(const rc_gait_t *g)
+{
+    int32_t s = g->job == RC_CMD_DESCEND ? -1 : 1;
+    return g->free == RC_RING_A ? -s : s;
+}
+
+static rc_ring_t rc_gait_leading(const rc_gait_t *g)
+{
+    return g->job == RC_CMD_DESCEND ? RC_RING_A : RC_RING_B;
+}
+
+/* ---------------------------------------------------------------- planning */
+
+/* The candidate pose for a step of |delta_um| with the measured centring. */
+static int rc_gait_candidate(const rc_gait_t *g, const rc_pose_t *phase, int32_t dx_um,
+                             int32_t dy_um, int32_t delta_um, rc_pose_t *cand)
+{
+    /* cap the lateral correction at tan(15 deg) of the step: a short step with a large shift
+     * would tilt the ring's normal steeply */
+    int64_t lat2 = (int64_t)dx_um * dx_um + (int64_t)dy_um * dy_um;
+    int64_t cap = rc_shr_round((int64_t)delta_um * RC_GAIT_LATERAL_Q30, 30u);
+    if (lat2 > cap * cap && lat2 > 0) {
+        uint32_t lat = rc_isqrt64((uint64_t)lat2);
+        dx_um = (int32_t)rc_div_round((int64_t)dx_um * cap, (int64_t)lat);
+        dy_um = (int32_t)rc_div_round((int64_t)dy_um * cap, (int64_t)lat);
+    }
+    int32_t dy_phase = g->free == RC_RING_A ? -dy_um : dy_um;
+    return rc_pose_step(phase, dx_um, dy_phase, rc_gait_sign(g) * delta_um, cand);
+}
+
+static int rc_gait_try(const rc_gait_t *g, const rc_robot_t *probot, const rc_pose_t *phase,
+                       int32_t dx, int32_t dy, int32_t delta, rc_pose_t *cand, rc_ik_out_t *ik)
+{
+    int rc = rc_gait_candidate(g, phase, dx, dy, delta, cand);
+    if (rc != RC_OK) {
+        return rc;
+    }
+    return rc_ik(probot, cand, ik);
+}
+
+static void rc_gait_command_legs(rc_gait_t *g, const rc_ik_out_t *ik, const rc_params_t *p,
+                                 uint32_t now_ms)
+{
+    int32_t dmax = 0;
+    for (int i = 0; i < RC_LEGS; ++i) {
+        g->leg_target_um[i] = ik->len_um[i];
+        int32_t d = rc_abs32(ik->len_um[i] - g->leg_cmd_um[i]);
+        if (d > dmax) {
+            dmax = d;
+        }
+    }
+    uint32_t travel_ms = (uint32_t)(((int64_t)dmax * 1000) / p->v[RC_P_LEG_SPEED_UM_S]);
+    g->t_deadline_ms = now_ms + travel_ms + RC_GAIT_LEG_MARGIN_MS;
+}
+
+static void rc_gait_report(const rc_gait_t *g, const rc_pose_t *pose, int32_t step,
+                           const rc_ik_out_t *ik, int verdict, int32_t dx, int32_t dy,
+                           rc_gait_out_t *out)
+{
+    out->new_interval = true;
+    out->ik_pose = *pose;
+    out->ik_frame_a_in_b = g->free == RC_RING_A;
+    out->ik_step_um = step;
+    for (int i = 0; i < RC_LEGS; ++i) {
+        out->ik_len_q8[i] = ik->len_q8[i];
+    }
+    out->ik_verdict = verdict;
+    out->used_dx_um = dx;
+    out->used_dy_um = dy;
+    out->used_ring = g->free;
+}
+
+/* Adapt the step to the turn of the free ring's normal over the last interval. */
+static void rc_gait_adapt(rc_gait_t *g, const rc_params_t *p, const rc_pose_t *phase_new,
+                          int32_t delta_done)
+{
+    q30_t z[3];
+    rc_mat3_col(&phase_new->r, 2, z);
+    if (p->v[RC_P_STEP_ADAPTIVE] != 0 && g->have_z_prev && delta_done == g->step_um) {
+        int64_t c = rc_shr_round(rc_vec_dot_q30(g->z_prev, z), 30u); /* cos(turn), Q30 */
+        int64_t one_minus = RC_Q30_ONE - c;
+        int64_t step = p->v[RC_P_STEP_MAX_UM];
+        if (one_minus > 0) {
+            /* turn = sqrt(2 (1 - c)) rad; next step = step * target_turn / turn */
+            uint32_t turn = rc_isqrt64((uint64_t)(2 * one_minus) << 30); /* Q30 */
+            if (turn > 0u) {
+                step = rc_div_round((int64_t)delta_done * RC_GAIT_TURN_Q30, (int64_t)turn);
+            }
+        }
+        int64_t grow = 2 * (int64_t)g->step_um;
+        if (step > grow) {
+            step = grow;
+        }
+        if (step > p->v[RC_P_STEP_MAX_UM]) {
+            step = p->v[RC_P_STEP_MAX_UM];
+        }
+        if (step < p->v[RC_P_STEP_MIN_UM]) {
+            step = p->v[RC_P_STEP_MIN_UM];
+        }
+        g->step_um = (int32_t)step;
+    }
+    for (int i = 0; i < 3; ++i) {
+        g->z_prev[i] = z[i];
+    }
+    g->have_z_prev = true;
+}
+
+/* Plan one interval of a sensor-guided phase.  Returns true when the legs were commanded. */
+static bool rc_gait_plan(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
+                         rc_gait_out_t *out, bool *phase_over)
+{
+    const rc_params_t *p = cfg->params;
+    rc_robot_t probot;
+    rc_gait_phase_robot(cfg->robot, g->free, &probot);
+    rc_pose_t phase;
+    rc_gait_phase_pose(&g->pose_ba, g->free, &phase);
+    int32_t dx = in->centring_dx_um[g->free];
+    int32_t dy = in->centring_dy_um[g->free];
+    int32_t want = p->v[RC_P_STEP_ADAPTIVE] != 0 ? g->step_um : p->v[RC_P_STEP_UM];
+    bool trailing = g->free != rc_gait_leading(g);
+    if (trailing && g->job != RC_CMD_HOME) {
+        int32_t remaining = g->target_um - rc_abs32(g->progress_um[g->free]);
+        if (remaining < RC_GAIT_MIN_STEP_UM) {
+            *phase_over = true;
+            return false;
+        }
+        if (want > remaining) {
+            want = remaining;
+        }
+    }
+    rc_pose_t cand;
+    rc_ik_out_t ik;
+    int32_t delta = want;
+    int verdict = rc_gait_try(g, &probot, &phase, dx, dy, delta, &cand, &ik);
+    if (verdict != RC_OK) {
+        /* the contour condition: find the largest feasible step, then end the phase */
+        int32_t lo = 0;
+        int32_t hi = want;
+        for (int k = 0; k < RC_GAIT_BISECT_ITER && hi - lo > RC_GAIT_MIN_STEP_UM / 2; ++k) {
+            int32_t mid = lo + (hi - lo) / 2;
+            rc_pose_t c2;
+            rc_ik_out_t ik2;
+            if (rc_gait_try(g, &probot, &phase, dx, dy, mid, &c2, &ik2) == RC_OK) {
+                lo = mid;
+                cand = c2;
+                ik = ik2;
+            } else {
+                hi = mid;
+            }
+        }
+        *phase_over = true;
+        if (lo < RC_GAIT_MIN_STEP_UM) {
+            rc_gait_report(g, &phase, 0, &ik, verdict, dx, dy, out);
+            return false;
+        }
+        delta = lo;
+    }
+    /* accept the interval */
+    rc_gait_report(g, &cand, delta, &ik, RC_OK, dx, dy, out);
+    rc_gait_command_legs(g, &ik, p, in->now_ms);
+    rc_gait_adapt(g, p, &cand, delta);
+    rc_gait_pose_ba_from_phase(&cand, g->free, &g->pose_ba);
+    g->progress_um[g->free] += g->job == RC_CMD_DESCEND ? -delta : delta;
+    g->intervals++;
+    return true;
+}
+
+/* Homing: the next sub-step of the straight move back to the stored pose. */
+static bool rc_gait_plan_home(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
+                              rc_gait_out_t *out)
+{
+    if (g->home_substeps_left == 0u) {
+        return false;
+    }
+    rc_robot_t probot;
+    rc_gait_phase_robot(cfg->robot, g->free, &probot);
+    rc_pose_t cur;
+    rc_pose_t goal;
+    rc_gait_phase_pose(&g->pose_ba, g->free, &cur);
+    rc_gait_phase_pose(&g->home_goal, g->free, &goal);
+    rc_pose_t next;
+    if (g->home_substeps_left == 1u) {
+        next = goal;
+    } else {
+        /* a 1/n share of the way: position linear, axes blended and re-orthonormalised */
+        int64_t n = (int64_t)g->home_substeps_left;
+        for (int c = 0; c < 3; ++c) {
+            next.p_um[c] = cur.p_um[c] + (int32_t)rc_div_round(
+                                             (int64_t)goal.p_um[c] - cur.p_um[c], n);
+        }
+        int64_t zb[3];
+        int64_t yb[3];
+        for (int r = 0; r < 3; ++r) {
+            zb[r] = cur.r.m[3 * r + 2] + rc_div_round((int64_t)goal.r.m[3 * r + 2] -
+                                                          cur.r.m[3 * r + 2], n);
+            yb[r] = cur.r.m[3 * r + 1] + rc_div_round((int64_t)goal.r.m[3 * r + 1] -
+                                                          cur.r.m[3 * r + 1], n);
+        }
+        q30_t z[3];
+        q30_t y0[3];
+        q30_t x[3];
+        q30_t y[3];
+        int64_t xv[3];
+        int64_t yv[3];
+        if (rc_vec_normalise(zb, z) != RC_OK || rc_vec_normalise(yb, y0) != RC_OK) {
+            rc_gait_fault(g, RC_GF_HOMING, in->now_ms, out);
+            return false;
+        }
+        rc_vec_cross_q30(y0, z, xv);
+        if (rc_vec_normalise(xv, x) != RC_OK) {
+            rc_gait_fault(g, RC_GF_HOMING, in->now_ms, out);
+            return false;
+        }
+        rc_vec_cross_q30(z, x, yv);
+        if (rc_vec_normalise(yv, y) != RC_OK) {
+            rc_gait_fault(g, RC_GF_HOMING, in->now_ms, out);
+            return false;
+        }
+        for (int r = 0; r < 3; ++r) {
+            next.r.m[3 * r] = x[r];
+            next.r.m[3 * r + 1] = y[r];
+            next.r.m[3 * r + 2] = z[r];
+        }
+    }
+    rc_ik_out_t ik;
+    int verdict = rc_ik(&probot, &next, &ik);
+    rc_gait_report(g, &next, 0, &ik, verdict, 0, 0, out);
+    if (verdict != RC_OK) {
+        rc_gait_fault(g, RC_GF_HOMING, in->now_ms, out);
+        return false;
+    }
+    rc_gait_command_legs(g, &ik, cfg->params, in->now_ms);
+    rc_gait_pose_ba_from_phase(&next, g->free, &g->pose_ba);
+    g->home_substeps_left--;
+    g->intervals++;
+    return true;
+}
+
+/* Number of sub-steps for a homing move: the larger of the position and axis changes, in steps
+ * of at most step_max (axes: 2 degrees' worth per step). */
+static uint32_t rc_gait_home_substeps(const rc_gait_t *g, const rc_params_t *p)
+{
+    rc_pose_t cur;
+    rc_pose_t goal;
+    rc_gait_phase_pose(&g->pose_ba, g->free, &cur);
+    rc_gait_phase_pose(&g->home_goal, g->free, &goal);
+    int64_t d2 = 0;
+    for (int c = 0; c < 3; ++c) {
+        int64_t d = (int64_t)goal.p_um[c] - cur.p_um[c];
+        d2 += d * d;
+    }
+    uint32_t dist = rc_isqrt64((uint64_t)d2);
+    uint32_t n = dist / (uint32_t)p->v[RC_P_STEP_MAX_UM] + 1u;
+    int64_t a2 = 0;
+    for (int k = 0; k < 9; ++k) {
+        int64_t d = (int64_t)goal.r.m[k] - cur.r.m[k];
+        a2 += d * d;
+    }
+    uint32_t ang = rc_isqrt64((uint64_t)a2); /* Q30, ~ rotation angle in rad * sqrt(2) */
+    uint32_t na = ang / (uint32_t)RC_GAIT_TURN_Q30 + 1u;
+    return na > n ? na : n;
+}
+
+/* ---------------------------------------------------------------- the step function */
+
+void rc_gait_init(rc_gait_t *gait, const rc_pose_t *start_pose_ba)
+{
+    gait->state = RC_GS_IDLE;
+    gait->node_state = RC_ST_IDLE;
+    gait->fault = RC_GF_NONE;
+    gait->job = RC_CMD_NONE;
+    gait->target_um = 0;
+    gait->free = RC_RING_B;
+    gait->pose_lost = false;
+    gait->hold_closing = false;
+    gait->phase_intervals = 0;
+    gait->idle_phases = 0;
+    gait->pose_ba = *start_pose_ba;
+    gait->progress_um[0] = 0;
+    gait->progress_um[1] = 0;
+    gait->step_um = 30000;
+    gait->have_z_prev = false;
+    for (int i = 0; i < 3; ++i) {
+        gait->z_prev[i] = 0;
+    }
+    gait->t_state_ms = 0;
+    gait->t_deadline_ms = 0;
+    gait->settle_seq = 0;
+    gait->settle_until_ms = 0;
+    for (int i = 0; i < RC_LEGS; ++i) {
+        gait->leg_target_um[i] = 0;
+        gait->leg_cmd_um[i] = 0;
+    }
+    gait->legs_initialised = false;
+    gait->intervals = 0;
+    gait->cycles = 0;
+    gait->path_len = 0;
+    gait->home_goal = *start_pose_ba;
+    gait->home_substeps_left = 0;
+}
+
+static void rc_gait_start_phase(rc_gait_t *g, rc_ring_t free, uint32_t now_ms)
+{
+    g->free = free;
+    g->phase_intervals = 0;
+    g->have_z_prev = false;
+    rc_gait_enter(g, RC_GS_RELEASE, now_ms);
+}
+
+static void rc_gait_begin_job(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
+                              rc_gait_out_t *out)
+{
+    const rc_params_t *p = cfg->params;
+    g->job = in->command;
+    g->fault = RC_GF_NONE;
+    g->idle_phases = 0;
+    g->step_um = p->v[RC_P_STEP_UM];
+    if (in->command == RC_CMD_HOME) {
+        if (g->path_len == 0u) {
+            g->job = RC_CMD_NONE; /* already home */
+            return;
+        }
+        g->path_len--;
+        rc_gait_load(&g->path_pose[g->path_len], &g->home_goal);
+        rc_gait_start_phase(g, (rc_ring_t)g->path_ring[g->path_len], in->now_ms);
+        g->home_substeps_left = rc_gait_home_substeps(g, p);
+        return;
+    }
+    g->target_um = in->command_mm * 1000;
+    g->progress_um[0] = 0;
+    g->progress_um[1] = 0;
+    (void)out;
+    rc_gait_start_phase(g, rc_gait_leading(g), in->now_ms);
+}
+
+static void rc_gait_outputs(const rc_gait_t *g, const rc_gait_in_t *in, rc_gait_out_t *out)
+{
+    bool free_open = g->state == RC_GS_RELEASE || g->state == RC_GS_SETTLE ||
+                     g->state == RC_GS_MOVE || (g->state == RC_GS_HOLD && !g->hold_closing);
+    out->release[RC_RING_A] = free_open && g->free == RC_RING_A;
+    out->release[RC_RING_B] = free_open && g->free == RC_RING_B;
+    out->legs_enable = g->legs_initialised && in->legs_valid;
+    for (int i = 0; i < RC_LEGS; ++i) {
+        out->leg_set_um[i] = g->leg_cmd_um[i];
+    }
+}
+
+static rc_state_t rc_gait_node_state(const rc_gait_t *g)
+{
+    switch (g->state) {
+    case RC_GS_IDLE: return RC_ST_IDLE;
+    case RC_GS_RELEASE: return RC_ST_RELEASING;
+    case RC_GS_SETTLE: return g->job == RC_CMD_HOME ? RC_ST_HOMING : RC_ST_CENTRING;
+    case RC_GS_MOVE: return g->job == RC_CMD_HOME ? RC_ST_HOMING : RC_ST_MOVING;
+    case RC_GS_CLAMP: return RC_ST_CLAMPING;
+    case RC_GS_HOLD: return RC_ST_CLAMPING;
+    case RC_GS_STOPPED: return RC_ST_STOPPED;
+    default: return RC_ST_FAULT;
+    }
+}
+
+static bool rc_legs_arrived(const rc_gait_t *g, const rc_gait_in_t *in, int32_t tol)
+{
+    if (!in->legs_valid) {
+        return false;
+    }
+    for (int i = 0; i < RC_LEGS; ++i) {
+        if (g->leg_cmd_um[i] != g->leg_target_um[i] ||
+            rc_abs32(in->leg_um[i] - g->leg_target_um[i]) > tol) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* Move the commanded setpoints toward the targets, all legs finishing together. */
+static void rc_gait_interpolate(rc_gait_t *g, const rc_params_t *p)
+{
+    int32_t rmax = 0;
+    for (int i = 0; i < RC_LEGS; ++i) {
+        int32_t d = rc_abs32(g->leg_target_um[i] - g->leg_cmd_um[i]);
+        if (d > rmax) {
+            rmax = d;
+        }
+    }
+    int32_t step = (int32_t)(((int64_t)p->v[RC_P_LEG_SPEED_UM_S] * p->v[RC_P_CONTROL_PERIOD_MS]) /
+                             1000);
+    for (int i = 0; i < RC_LEGS; ++i) {
+        if (rmax <= step) {
+            g->leg_cmd_um[i] = g->leg_target_um[i];
+        } else {
+            int64_t d = (int64_t)g->leg_target_um[i] - g->leg_cmd_um[i];
+            g->leg_cmd_um[i] += (int32_t)rc_div_round(d * step, rmax);
+        }
+    }
+}
+
+void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
+                  rc_gait_out_t *out)
+{
+    const rc_params_t *p = cfg->params;
+    uint32_t now = in->now_ms;
+    out->new_interval = false;
+    out->fault_raised = false;
+    if (!g->legs_initialised && in->legs_valid) {
+        for (int i = 0; i < RC_LEGS; ++i) {
+            g->leg_cmd_um[i] = in->leg_um[i];
+            g->leg_target_um[i] = in->leg_um[i];
+        }
+        g->legs_initialised = true;
+    }
+    /* commands */
+    if (in->command == RC_CMD_ESTOP) {
+        if (g->state == RC_GS_MOVE || g->state == RC_GS_HOLD) {
+            g->pose_lost = !rc_legs_arrived(g, in, p->v[RC_P_LEG_TOLERANCE_UM]);
+        }
+        for (int i = 0; i < RC_LEGS; ++i) { /* hold where the legs are */
+            if (in->legs_valid) {
+                g->leg_cmd_um[i] = in->leg_um[i];
+                g->leg_target_um[i] = in->leg_um[i];
+            }
+        }
+        g->job = RC_CMD_NONE;
+        rc_gait_enter(g, RC_GS_STOPPED, now);
+    } else if (in->command == RC_CMD_STOP) {
+        if (g->state == RC_GS_RELEASE || g->state == RC_GS_SETTLE || g->state == RC_GS_MOVE ||
+            g->state == RC_GS_CLAMP) {
+            /* finish a leg motion under way, then clamp; a clamp already closing stays so */
+            g->hold_closing = g->state != RC_GS_MOVE;
+            rc_gait_enter(g, RC_GS_HOLD, now);
+        }
+    } else if ((in->command == RC_CMD_CLIMB || in->command == RC_CMD_DESCEND ||
+                in->command == RC_CMD_HOME) &&
+               (g->state == RC_GS_IDLE || g->state == RC_GS_STOPPED)) {
+        if (g->pose_lost) {
+            /* an emergency stop froze the legs mid-interval: the pose is not known */
+            rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
+        } else {
+            rc_gait_begin_job(g, cfg, in, out);
+            if (g->job == RC_CMD_NONE) {
+                rc_gait_enter(g, RC_GS_IDLE, now);
+            }
+        }
+    }
+
+    uint32_t clamp_to = (uint32_t)p->v[RC_P_CLAMP_TIMEOUT_MS];
+    uint32_t peer_to = (uint32_t)p->v[RC_P_PEER_TIMEOUT_MS];
+    int32_t tol = p->v[RC_P_LEG_TOLERANCE_UM];
+    rc_ring_t other = rc_other(g->free);
+    switch (g->state) {
+    case RC_GS_IDLE:
+    case RC_GS_STOPPED:
+    case RC_GS_FAULT:
+        break;
+    case RC_GS_RELEASE:
+        if (in->clamp[other] != RC_CLAMP_CLOSED_CONFIRMED) {
+            /* the interlock: never open the free ring without the other confirmed closed */
+            if (now - g->t_state_ms > peer_to) {
+                rc_gait_fault(g, RC_GF_PEER_TIMEOUT, now, out);
+            }
+            break;
+        }
+        if (in->clamp[g->free] == RC_CLAMP_OPEN) {
+            g->settle_seq = in->centring_seq[g->free];
+            g->settle_until_ms = now + RC_GAIT_SETTLE_MS;
+            rc_gait_enter(g, RC_GS_SETTLE, now);
+        } else if (now - g->t_state_ms > clamp_to) {
+            rc_gait_fault(g, RC_GF_CLAMP_TIMEOUT, now, out);
+        }
+        break;
+    case RC_GS_SETTLE: {
+        bool phase_over = false;
+        bool moved;
+        if (g->job == RC_CMD_HOME) {
+            moved = rc_gait_plan_home(g, cfg, in, out);
+            phase_over = !moved && g->state != RC_GS_FAULT;
+        } else {
+            bool fresh = in->centring_valid[g->free] &&
+                         in->centring_seq[g->free] - g->settle_seq >= 2u &&
+                         now >= g->settle_until_ms;
+            if (!fresh || in->centring_code[g->free] != RC_OK) {
+                if (now - g->t_state_ms > RC_GAIT_SETTLE_TIMEOUT_MS) {
+                    rc_gait_fault(g, RC_GF_CENTRING, now, out);
+                }
+                break;
+            }
+            moved = rc_gait_plan(g, cfg, in, out, &phase_over);
+        }
+        if (g->state == RC_GS_FAULT) {
+            break;
+        }
+        if (moved) {
+            g->phase_intervals++;
+            rc_gait_enter(g, RC_GS_MOVE, now);
+            if (phase_over) {
+                g->home_substeps_left = g->job == RC_CMD_HOME ? g->home_substeps_left : 0u;
+                g->t_state_ms = now;
+                g->settle_until_ms = UINT32_MAX; /* marker: the phase ends after this move */
+            }
+        } else if (phase_over) {
+            rc_gait_enter(g, RC_GS_CLAMP, now);
+        }
+        break;
+    }
+    case RC_GS_MOVE:
+    case RC_GS_HOLD:
+        rc_gait_interpolate(g, p);
+        if (rc_legs_arrived(g, in, tol)) {
+            if (g->state == RC_GS_HOLD) {
+                if (!g->hold_closing) {
+                    g->hold_closing = true;
+                    g->t_state_ms = now; /* the clamp timeout runs from here */
+                }
+                if (in->clamp[g->free] == RC_CLAMP_CLOSED_CONFIRMED &&
+                    in->clamp[other] == RC_CLAMP_CLOSED_CONFIRMED) {
+                    g->job = RC_CMD_NONE;
+                    rc_gait_enter(g, RC_GS_STOPPED, now);
+                }
+                break; /* outputs close the free clamp while holding */
+            }
+            bool ends = g->settle_until_ms == UINT32_MAX ||
+                        (g->job == RC_CMD_HOME && g->home_substeps_left == 0u);
+            if (ends) {
+                rc_gait_enter(g, RC_GS_CLAMP, now);
+            } else {
+                g->settle_seq = in->centring_seq[g->free];
+                g->settle_until_ms = now + RC_GAIT_SETTLE_MS;
+                rc_gait_enter(g, RC_GS_SETTLE, now);
+            }
+        } else if (now > g->t_deadline_ms) {
+            rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
+        }
+        if (g->state == RC_GS_HOLD && g->hold_closing && now - g->t_state_ms > clamp_to) {
+            rc_gait_fault(g, RC_GF_CLAMP_TIMEOUT, now, out);
+        }
+        break;
+    case RC_GS_CLAMP:
+        if (in->clamp[g->free] != RC_CLAMP_CLOSED_CONFIRMED) {
+            if (now - g->t_state_ms > clamp_to) {
+                rc_gait_fault(g, RC_GF_CLAMP_TIMEOUT, now, out);
+            }
+            break;
+        }
+        /* the free ring holds: the phase is over */
+        g->idle_phases = g->phase_intervals == 0u ? g->idle_phases + 1u : 0u;
+        if (g->idle_phases >= 2u && g->job != RC_CMD_HOME) {
+            rc_gait_fault(g, RC_GF_IK, now, out); /* neither ring can take a step */
+            break;
+        }
+        if (g->job == RC_CMD_HOME) {
+            if (g->path_len == 0u) {
+                g->job = RC_CMD_NONE;
+                rc_gait_enter(g, RC_GS_IDLE, now);
+                break;
+            }
+            g->path_len--;
+            rc_gait_load(&g->path_pose[g->path_len], &g->home_goal);
+            rc_gait_start_phase(g, (rc_ring_t)g->path_ring[g->path_len], now);
+            g->home_substeps_left = rc_gait_home_substeps(g, p);
+            break;
+        }
+        {
+            bool trailing = g->free != rc_gait_leading(g);
+            if (trailing) {
+                g->cycles++;
+                if (rc_abs32(g->progress_um[g->free]) + RC_GAIT_MIN_STEP_UM > g->target_um) {
+                    g->job = RC_CMD_NONE;
+                    rc_gait_enter(g, RC_GS_IDLE, now);
+                    break;
+                }
+            }
+            if (g->path_len >= RC_GAIT_PATH_MAX) {
+                rc_gait_fault(g, RC_GF_PATH_FULL, now, out);
+                break;
+            }
+            rc_gait_start_phase(g, other, now);
+        }
+        break;
+    default:
+        break;
+    }
+    /* Record the start pose of every sensor-guided phase when it begins (for homing). */
+    if (g->state == RC_GS_RELEASE && g->t_state_ms == now && g->job != RC_CMD_HOME &&
+        g->job != RC_CMD_NONE && g->path_len < RC_GAIT_PATH_MAX) {
+        g->path_ring[g->path_len] = (uint8_t)g->free;
+        rc_gait_store(&g->pose_ba, &g->path_pose[g->path_len]);
+        g->path_len++;
+    }
+    g->node_state = rc_gait_node_state(g);
+    rc_gait_outputs(g, in, out);
+}
+
+const char *rc_gait_state_name(rc_gait_state_t state)
+{
+    static const char *const names[] = {"idle",  "release", "settle",  "move",
+                                        "clamp", "hold",    "stopped", "fault"};
+    return (unsigned)state < 8u ? names[state] : "?";
+}
+
+const char *rc_gait_fault_name(rc_gait_fault_t fault)
+{
+    static const char *const names[] = {"none",         "clamp_timeout", "peer_timeout",
+                                        "leg_tracking", "centring",      "ik",
+                                        "path_full",    "homing"};
+    return (unsigned)fault < 8u ? names[fault] : "?";
+}
+
+void rc_gait_resume(rc_gait_t *gait)
+{
+    if (gait->state == RC_GS_FAULT || gait->state == RC_GS_STOPPED) {
+        gait->state = RC_GS_IDLE;
+        gait->node_state = RC_ST_IDLE;
+        gait->fault = RC_GF_NONE;
+        gait->job = RC_CMD_NONE;
+    }
+}

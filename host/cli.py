@@ -37,6 +37,7 @@ OPTIONAL_REGISTRARS: tuple[str, ...] = (
     "host.node:register",
     "host.console:register",
     "host.seriallink:register",
+    "hil.sim:register",
 )
 
 

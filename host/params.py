@@ -27,6 +27,7 @@ PARAM_IDS: dict[str, int] = {
     "sensor_max_um": 18,
     "fit_max_radius_um": 19,
     "clearance_min_um": 20,
+    "centring_deadband_um": 21,
 }
 
 

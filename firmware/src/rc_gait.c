@@ -10,7 +10,7 @@
 #define RC_GAIT_SETTLE_TIMEOUT_MS 2000u
 #define RC_GAIT_LEG_MARGIN_MS 2000u     /* leg travel time budget beyond distance / speed */
 #define RC_GAIT_TURN_Q30 37480660       /* 2 deg in rad, Q30: the adaptive step's target turn */
-#define RC_GAIT_LATERAL_Q30 287705670   /* tan(15 deg), Q30: largest centring shift per step */
+#define RC_GAIT_LATERAL_Q30 93940286    /* tan(5 deg), Q30: largest centring shift per step */
 
 /* ---------------------------------------------------------------- frame helpers */
 
@@ -147,26 +147,34 @@ static rc_ring_t rc_gait_leading(const rc_gait_t *g)
 /* ---------------------------------------------------------------- planning */
 
 /* The candidate pose for a step of |delta_um| with the measured centring. */
-static int rc_gait_candidate(const rc_gait_t *g, const rc_pose_t *phase, int32_t dx_um,
-                             int32_t dy_um, int32_t delta_um, rc_pose_t *cand)
+static int rc_gait_candidate(const rc_gait_t *g, const rc_params_t *p, const rc_pose_t *phase,
+                             int32_t dx_um, int32_t dy_um, int32_t delta_um, rc_pose_t *cand)
 {
-    /* cap the lateral correction at tan(15 deg) of the step: a short step with a large shift
-     * would tilt the ring's normal steeply */
+    /* The centring shift: offsets within the dead band are sensor noise (each correction also
+     * tilts the ring's normal, so noise would make it wander); beyond it the shift is what
+     * exceeds the band, capped at tan(5 deg) of the step (a short step with a large shift
+     * would tilt the ring steeply). */
     int64_t lat2 = (int64_t)dx_um * dx_um + (int64_t)dy_um * dy_um;
+    int64_t band = p->v[RC_P_CENTRING_DEADBAND_UM];
     int64_t cap = rc_shr_round((int64_t)delta_um * RC_GAIT_LATERAL_Q30, 30u);
-    if (lat2 > cap * cap && lat2 > 0) {
-        uint32_t lat = rc_isqrt64((uint64_t)lat2);
-        dx_um = (int32_t)rc_div_round((int64_t)dx_um * cap, (int64_t)lat);
-        dy_um = (int32_t)rc_div_round((int64_t)dy_um * cap, (int64_t)lat);
+    if (lat2 <= band * band) {
+        dx_um = 0;
+        dy_um = 0;
+    } else {
+        int64_t lat = (int64_t)rc_isqrt64((uint64_t)lat2);
+        int64_t keep = lat - band < cap ? lat - band : cap;
+        dx_um = (int32_t)rc_div_round((int64_t)dx_um * keep, lat);
+        dy_um = (int32_t)rc_div_round((int64_t)dy_um * keep, lat);
     }
     int32_t dy_phase = g->free == RC_RING_A ? -dy_um : dy_um;
     return rc_pose_step(phase, dx_um, dy_phase, rc_gait_sign(g) * delta_um, cand);
 }
 
-static int rc_gait_try(const rc_gait_t *g, const rc_robot_t *probot, const rc_pose_t *phase,
-                       int32_t dx, int32_t dy, int32_t delta, rc_pose_t *cand, rc_ik_out_t *ik)
+static int rc_gait_try(const rc_gait_t *g, const rc_params_t *p, const rc_robot_t *probot,
+                       const rc_pose_t *phase, int32_t dx, int32_t dy, int32_t delta,
+                       rc_pose_t *cand, rc_ik_out_t *ik)
 {
-    int rc = rc_gait_candidate(g, phase, dx, dy, delta, cand);
+    int rc = rc_gait_candidate(g, p, phase, dx, dy, delta, cand);
     if (rc != RC_OK) {
         return rc;
     }
@@ -255,7 +263,7 @@ static bool rc_gait_plan(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_i
     bool trailing = g->free != rc_gait_leading(g);
     if (trailing && g->job != RC_CMD_HOME) {
         int32_t remaining = g->target_um - rc_abs32(g->progress_um[g->free]);
-        if (remaining < RC_GAIT_MIN_STEP_UM) {
+        if (remaining < p->v[RC_P_STEP_MIN_UM]) { /* within a minimum step: arrived */
             *phase_over = true;
             return false;
         }
@@ -266,7 +274,7 @@ static bool rc_gait_plan(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_i
     rc_pose_t cand;
     rc_ik_out_t ik;
     int32_t delta = want;
-    int verdict = rc_gait_try(g, &probot, &phase, dx, dy, delta, &cand, &ik);
+    int verdict = rc_gait_try(g, p, &probot, &phase, dx, dy, delta, &cand, &ik);
     if (verdict != RC_OK) {
         /* the contour condition: find the largest feasible step, then end the phase */
         int32_t lo = 0;
@@ -275,7 +283,7 @@ static bool rc_gait_plan(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_i
             int32_t mid = lo + (hi - lo) / 2;
             rc_pose_t c2;
             rc_ik_out_t ik2;
-            if (rc_gait_try(g, &probot, &phase, dx, dy, mid, &c2, &ik2) == RC_OK) {
+            if (rc_gait_try(g, p, &probot, &phase, dx, dy, mid, &c2, &ik2) == RC_OK) {
                 lo = mid;
                 cand = c2;
                 ik = ik2;
@@ -698,7 +706,7 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
             bool trailing = g->free != rc_gait_leading(g);
             if (trailing) {
                 g->cycles++;
-                if (rc_abs32(g->progress_um[g->free]) + RC_GAIT_MIN_STEP_UM > g->target_um) {
+                if (rc_abs32(g->progress_um[g->free]) + p->v[RC_P_STEP_MIN_UM] > g->target_um) {
                     g->job = RC_CMD_NONE;
                     rc_gait_enter(g, RC_GS_IDLE, now);
                     break;

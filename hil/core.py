@@ -24,6 +24,7 @@ RC_ERR_ARG = -1
 RC_ERR_RANGE = -2
 RC_ERR_DEGENERATE = -3
 RC_ERR_OVERFLOW = -4
+RC_ERR_BEAM = -5
 RC_ERR_LEG_SHORT = -10
 RC_ERR_LEG_LONG = -11
 RC_ERR_JOINT_A = -12
@@ -36,6 +37,7 @@ ERROR_NAMES = {
     RC_ERR_RANGE: "range",
     RC_ERR_DEGENERATE: "degenerate",
     RC_ERR_OVERFLOW: "overflow",
+    RC_ERR_BEAM: "beam",
     RC_ERR_LEG_SHORT: "leg_too_short",
     RC_ERR_LEG_LONG: "leg_too_long",
     RC_ERR_JOINT_A: "joint_angle_a",

@@ -1,20 +1,34 @@
-"""A climb in the loop: hub + both firmware nodes + plant + oracles, lock-step over the bus."""
+"""A climb in the loop, run as a user runs it (`ringclimb sim`): hub + both firmware nodes +
+plant + oracles, lock-step over the bus; then the report, the trace and the plots.
+
+It runs in a child process: the plots' image libraries do not belong in the sanitizer-preloaded
+test process (the firmware nodes it starts are the sanitizer build all the same)."""
 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
 
 from hil.core import ROOT
-from hil.sim import Simulation, default_scenario, write_outputs
 
 
-def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path, monkeypatch) -> None:
-    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
-    result = Simulation(default_scenario(200), tmp_path, progress=False).run()
-    r = result.report
+def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
+    out = tmp_path / "sim"
+    env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
+    proc = subprocess.run(
+        [sys.executable, "-m", "host.cli", "sim", "--height", "200", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=ROOT,
+        env=env,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "result                  pass" in proc.stdout
+    r = json.loads((out / "report.json").read_text())
     assert r["invariant_violations"] == [], r["invariant_violations"]
     assert r["falls"] == 0 and r["collisions"] == 0
     assert r["ik_checked"] >= 10 and r["fit_checked"] >= 50
@@ -24,19 +38,24 @@ def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path, monkeypatch)
     assert r["returned_home_error_mm"] <= 1.0
     assert r["final_state"] == "IDLE" and r["faults"] == []
     assert r["rejected_plant_inputs"] == 0
-    assert r["result"] == "pass", r["checks"]
-    write_outputs(result, tmp_path)
-    for name in ("report.json", "report.md", "trace.log", "legs.png", "path3d.png",
-                 "centring.png", "clamps.png"):
-        assert (tmp_path / name).stat().st_size > 0, name
+    for name in ("report.md", "trace.log", "legs.png", "path3d.png", "centring.png", "clamps.png"):
+        assert (out / name).stat().st_size > 0, name
     # the trace is candump format and decodes with the DBC
+    lines = [
+        ln for ln in (out / "trace.log").read_text().splitlines() if " 7E0#" in ln or " 121#" in ln
+    ][:400]
     dec = subprocess.run(
-        [sys.executable, "-m", "cantools", "decode", "--single-line",
-         str(ROOT / "protocol" / "ringclimb.dbc")],
-        input="\n".join(
-            [ln for ln in (tmp_path / "trace.log").read_text().splitlines()
-             if " 7E0#" in ln or " 121#" in ln][:400]),
-        capture_output=True, text=True, timeout=60,
+        [
+            sys.executable,
+            "-m",
+            "cantools",
+            "decode",
+            "--single-line",
+            str(ROOT / "protocol" / "ringclimb.dbc"),
+        ],
+        input="\n".join(lines),
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert dec.returncode == 0 and "SimTick(" in dec.stdout and "IkLegs_N1(" in dec.stdout
-    assert json.loads((tmp_path / "report.json").read_text())["result"] == "pass"

@@ -2,12 +2,13 @@
  * derivation and the contract).
  *
  * Notation as in the header: R the sensor radius, d_i the readings, D = d_1 + d_2 + d_3,
- * f_i = 3 d_i - D (zero sum), F2 = sum f_i^2, F3 = f_1 f_2 f_3, K9 = 27 R^2 - 2 F2, M9 = 54 R^2 - F2,
- * T = D/3 + r the mean sensor-to-centre distance, the positive root of
+ * f_i = 3 d_i - D (zero sum), F2 = sum f_i^2, F3 = f_1 f_2 f_3, K9 = 27 R^2 - 2 F2,
+ * M9 = 54 R^2 - F2, T = D/3 + r the mean sensor-to-centre distance, the positive root of
  *     G(T) = 108 K9 T^2 - 216 F3 T - M9^2.
  * Bounds used below (R < 2^19, 0 < d_i < 2^19, and after the check K9 > 0):
  *     F2 < 13.5 R^2 < 2^41.8;  f_i^2 <= 2/3 F2 < 9 R^2, so |f_i| < 3R < 2^20.6;
- *     (f_2 - f_3)^2 <= 2 F2 < 27 R^2, so |f_2 - f_3| < 5.2 R;  |F3| <= 2 (F2/6)^1.5 < 6.75 R^3 < 2^59.8;
+ *     (f_2 - f_3)^2 <= 2 F2 < 27 R^2, so |f_2 - f_3| < 5.2 R;
+ *     |F3| <= 2 (F2/6)^1.5 < 6.75 R^3 < 2^59.8 (the extreme of a zero-sum triple: t (2, -1, -1));
  *     0 < K9 <= 27 R^2 < 2^42.8;  40.5 R^2 < M9 <= 54 R^2 < 2^43.8.
  */
 #include "rc_centring.h"
@@ -40,8 +41,8 @@ static int64_t rc_beam_shr(int64_t x, unsigned s)
  * (Q25, int32: K = K9 / L^2 < 27, M = M9 / L^2 < 54, F = F3 / L^3, |F| < 6.75):
  *     T / L = (F + sqrt(disc)) / K            (F >= 0)
  *           = (M^2 / 108) / (sqrt(disc) - F)  (F < 0),    disc = F^2 + K M^2 / 108,
- * both free of cancellation.  Relative error about 2^-24 in the accepted domain (K > 2); it only
- * seeds Newton.  Returns RC_ERR_DEGENERATE when T > 2^22 µm. */
+ * both free of cancellation.  Within 2^-8 µm of T in the accepted domain (K > 2); it only seeds
+ * Newton.  Returns RC_ERR_DEGENERATE when T > 2^22 µm. */
 static int rc_beam_estimate(int64_t r_um, int64_t k9, int64_t f3, int64_t m9, int32_t *t0_q8)
 {
     unsigned l = 14u; /* R >= 2^14 */
@@ -80,7 +81,8 @@ static int rc_beam_estimate(int64_t r_um, int64_t k9, int64_t f3, int64_t m9, in
  * e^2 / T+ (T+ >= 0.44 R >= 2^12.8 µm).  Stopping after a step below 2^-4 µm leaves < 2^-20 µm.
  * G(T0) / 2^32 and G'(T0) / 2^32 come from the exact integers through rc_mul64x32_shr roundings:
  * |error of G| <= 163 units, i.e. 163 * 2^32 / G' in T (< 2^-25 µm at R = 240 mm in the accepted
- * domain).  From the Q28 estimate one step suffices in all but ~3e-4 of the cases (two steps).
+ * domain).  From the estimate (within 2^-8 µm in the accepted domain) one step suffices; two in
+ * ~3e-4 of arbitrary inputs, all far outside it.
  * Returns T in 2^-22 µm, or RC_ERR_DEGENERATE when T leaves (0, 2^22] µm or does not settle. */
 static int rc_beam_newton(int64_t k9, int64_t f3, int64_t m9, int32_t t0_q8, int64_t *t_q22)
 {
@@ -199,7 +201,8 @@ int rc_fit_beam3(const rc_robot_t *robot, const int32_t d_um[RC_SENSORS],
     if (r_q22 <= 0) {
         return RC_ERR_BEAM;
     }
-    /* Cone of sensor i, times 256:  (54R^2 + 3f_i^2 - F2) 256 + 18 f_i T_q8 >= 18R (3T_q8 + 256 f_i) cos */
+    /* Cone of sensor i, times 256:
+     *     (54R^2 + 3f_i^2 - F2) 256 + 18 f_i T_q8 >= 18R (3T_q8 + 256 f_i) cos(theta) */
     /* theta as a binary angle, round(mdeg 2^32 / 360000) = round(mdeg 2^27 / 11250) =
      * 11930 mdeg + round(5228 mdeg / 11250), as 2^27 = 11930 * 11250 + 5228: 32-bit only (the same
      * value as rc_udeg_to_bam(1000 mdeg), without its two 64-bit divisions) */

@@ -14,19 +14,20 @@
  * so that t_i = T + e_i).  Since |s_i| = R and sum n_i = 0:
  *     t_i^2 = R^2 - 2R n_i.c + |c|^2,   so   2T e_i + e_i^2 - E/3 = -2R n_i.c      (linear in c)
  *     sum t_i^2 = 3R^2 + 3|c|^2,        so   |c|^2 = T^2 + E/3 - R^2.
- * The linear equations give c as a function of T (sum_i e_i n_i n_i^T = ... = 3/2 I):
- *     c(T) = -(1/(3R)) sum_i (2T e_i + e_i^2) n_i,  i.e. with w_i = 2T e_i + e_i^2:
- *     sqrt(3) cx = (w_2 - w_3) / (2R),   cy = (E - 3 w_1) / (6R),
- * and substituting into |c|^2 (|sum e_i n_i|^2 = 3E/2, (sum e_i n_i).(sum e_i^2 n_i) = 3/2 sum e_i^3
- * = 9P/2, |sum e_i^2 n_i|^2 = 3/2 sum e_i^4 - E^2/2 = E^2/4 for a zero-sum triple) leaves
+ * The linear equations give c as a function of T (multiply by n_i and sum: sum n_i n_i^T = 3/2 I),
+ * with w_i = 2T e_i + e_i^2:
+ *     c(T) = -(1/(3R)) sum_i w_i n_i,   sqrt(3) cx = (w_2 - w_3) / (2R),   cy = (E - 3 w_1) / (6R),
+ * and substituting into |c|^2, with |sum e_i n_i|^2 = 3E/2, (sum e_i n_i).(sum e_i^2 n_i) =
+ * 3/2 sum e_i^3 = 9P/2 and |sum e_i^2 n_i|^2 = 3/2 sum e_i^4 - E^2/2 = E^2/4 (zero-sum triple),
+ * leaves (9R^2 - 6E) T^2 - 18 P T - (6R^2 - E)^2 / 4 = 0, that is
  *     k T^2 - 6 P T - W^2/12 = 0,   k = 3R^2 - 2E,   W = 6R^2 - E.
  * With k > 0 the roots have opposite signs (product -W^2/(12k) < 0): exactly one positive root,
  *     T = (3P + sqrt(9P^2 + k W^2/12)) / k = (W^2/12) / (sqrt(9P^2 + k W^2/12) - 3P),
  * and then r = T - mean(d).  k -> 0 is the straight-wall limit (E = 3R^2/2 exactly for the
  * perpendicular distances from the three sensors to a line): the circle of infinite radius, the
  * analogue of collinear points in the plain fit.  Centred structure: E = P = 0, T = R, c = 0.
- * In integers (f_i = 3 e_i = 3 d_i - sum d, F2 = sum f_i^2, F3 = f_1 f_2 f_3): 9k = K9 = 27R^2 - 2F2,
- * 9W = M9 = 54R^2 - F2, and  G(T) = 108 K9 T^2 - 216 F3 T - M9^2 = 0.
+ * In integers (f_i = 3 e_i = 3 d_i - sum d, F2 = sum f_i^2, F3 = f_1 f_2 f_3):
+ *     9k = K9 = 27R^2 - 2F2,   9W = M9 = 54R^2 - F2,   G(T) = 108 K9 T^2 - 216 F3 T - M9^2 = 0.
  *
  * CONE.  Sensor i sees the centre inside its cone iff the angle between c - s_i and -n_i is at
  * most theta:  R - n_i.c >= t_i cos(theta);  with the linear equations that is, exactly,
@@ -35,16 +36,21 @@
  * from the k = 0 limit; at about 28 deg the cones would reach the corners of the sensor triangle
  * where k <= 0.  Hence the half-angle domain below.
  *
- * FIXED POINT.  Exact int64 integers F2, F3 (< 2^60), K9, M9 (< 2^44); a first estimate T0 from
- * the closed form in Q28 (one reciprocal of 3R, one square root, one division, the
- * cancellation-free branch chosen by the sign of P); then Newton on G with G(T0) and G'(T0)
- * evaluated at T0 in 1/256 µm by rc_mul64x32_shr products to 2^-28 of |G'| per µm (usually one
- * step: the estimate is within 2^-5 µm, and the step contracts by |T - T0| / T); the centre from
- * c(T) (two divisions) and 1/sqrt(3) in Q31; r = T - mean(d) without division.  |T - T_exact| is
- * below 2^-20 µm in the accepted domain, so dx, dy, r are the correctly rounded µm except within
- * ~2^-17 µm of a tie, and the q8 values are within 1/512 + 2^-17 LSB... of exact (tested against
- * float64: <= 1 µm, and <= 0.01 µm on the q8 values).  No division by anything that can vanish;
- * every intermediate has a stated bound below 2^63 (see rc_centring.c).
+ * FIXED POINT (rc_centring.c states a bound for every intermediate; all below 2^63).
+ *   1. Exact int64 integers D, f_i, F2, F3 (|F3| < 2^60), K9, M9 (< 2^44); K9 <= 0 is rejected.
+ *   2. Estimate T0 (1/256 µm) from the closed form with the integers scaled to Q25 by shifts (in
+ *      units of the power of two L, L/2 <= R < L): one rc_isqrt64, one division, the
+ *      cancellation-free branch chosen by the sign of F3.  Within 2^-8 µm in the accepted domain.
+ *   3. Newton on G: G(T0) and G'(T0) from the exact integers through rc_mul64x32_shr (G to 163
+ *      units of 2^32, i.e. < 2^-25 µm in T at R = 240 mm), one division per step; G is convex
+ *      with T+ - T- >= T+, so a step of e leaves < e^2 / T+.  One step in the accepted domain
+ *      (stops after a step < 2^-4 µm; at most 4).  |T - T_exact| < 2^-22 µm (tested).
+ *   4. cy and sqrt(3) cx from c(T) in 1/65536 µm (two divisions), 1/sqrt(3) to 2^-62 (two Q31
+ *      words); r = T - D/3 without a division (D mod 3 picks a constant).
+ *   5. Cone: the exact-form inequality above in 1/256 µm, cos(theta) from rc_sincos (Q30).
+ * Accuracy against float64 on 10^7 random inputs: dx, dy, r within 0.5 + 8e-6 µm (correctly
+ * rounded except within 8e-6 µm of a tie), the q8 values within 0.5 + 0.003 LSB.  Verdicts agree
+ * except within rounding of a threshold (a cone edge, k = 0, r = 0, fit_max_radius_um).
  *
  * ARGUMENTS AND UNITS.
  *   robot              sensor_radius_um R in [2^14, 2^19) µm (16.4 .. 524 mm), sensor_min_um,
@@ -68,10 +74,17 @@
  *                      edge, not toward the centre: fall back to the plain fit or re-centre).
  *   RC_OK              out holds the estimate.
  *
- * COST (one call; Cortex-M4 has no 64-bit divide instruction): 6 64-bit divisions (reciprocal,
- * closed form, Newton step, cy, sqrt(3) cx, and the one inside rc_isqrt64) + 1 square root,
- * 2 more divisions per extra Newton step (only far from the accepted domain).  The plain fit:
- * 7 64-bit divisions (5 + one in each of its 2 square roots).
+ * COST (one call; the Cortex-M4 has no 64-bit divide: each is an __aeabi_[u]ldivmod call, ~80-100
+ * instructions): 5 64-bit divisions (estimate, Newton step, cy, sqrt(3) cx, and the one inside
+ * rc_isqrt64) + 1 square root + 1 rc_sincos; 1 division more per extra Newton step (only far
+ * outside the accepted domain).  The plain fit: 7 (5 + one in each of its two square roots) + 2
+ * square roots.  Measured under qemu -icount (instructions, mps2-an386, -O2): plain ~1000, beam
+ * ~2500, mostly the ~25 out-of-line rc_mul64x32_shr calls (kept out of line for flash: the
+ * function is ~2 KiB of Thumb-2 code, the plain fit ~1 KiB).
+ *
+ * STRAIGHT WALLS.  Exact perpendicular distances to a line give k = 0 exactly (DEGENERATE).  Once
+ * rounded to the µm, k may come out slightly positive; the root is then either huge (DEGENERATE
+ * by fit_max_radius_um) or a finite spurious one with r <= 0 or off-cone (BEAM): never RC_OK.
  */
 #ifndef RC_CENTRING_H
 #define RC_CENTRING_H
@@ -80,7 +93,6 @@
 
 /* The solution puts the centre outside a sensor's cone, or r <= 0 (see above).  rc_types.h has no
  * suitable code; -5 is free there. */
-#define RC_ERR_BEAM (-5)
 
 #define RC_BEAM_HALF_ANGLE_MIN_MDEG 1
 #define RC_BEAM_HALF_ANGLE_MAX_MDEG 25000

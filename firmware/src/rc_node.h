@@ -47,6 +47,7 @@ typedef struct {
     uint8_t us_echo;          /* bit k: sensor k+1 returned an echo */
     bool us_valid;
     int fit_code;             /* RC_OK or the fit's error */
+    bool fit_beam;            /* the fit is the beam-aware estimate (else the plain one) */
     rc_fit_out_t fit;
     uint32_t fit_seq;         /* increments with every new fit */
     uint32_t ticks_since_centring_tx;

@@ -14,7 +14,7 @@ static const rc_param_def_t rc_param_table[RC_PARAM_COUNT] = {
     [RC_P_STEP_MAX_UM] = {"step_max_um", 7, 5000, 60000, 60000, "largest adaptive step"},
     [RC_P_STEP_ADAPTIVE] = {"step_adaptive", 8, 0, 1, 1, "1: adapt the step to the curvature"},
     [RC_P_CENTRING_BEAM] = {"centring_beam", 9, 0, 1, 1, "1: beam-aware centring, 0: paper's"},
-    [RC_P_BEAM_HALF_ANGLE_MDEG] = {"beam_half_angle_mdeg", 10, 0, 30000, 12000,
+    [RC_P_BEAM_HALF_ANGLE_MDEG] = {"beam_half_angle_mdeg", 10, 1000, 25000, 12000,
                                    "ultrasonic beam half-angle"},
     [RC_P_CONTROL_PERIOD_MS] = {"control_period_ms", 11, 5, 100, 20, "control period"},
     [RC_P_HEARTBEAT_MS] = {"heartbeat_ms", 12, 20, 1000, 100, "heartbeat period"},

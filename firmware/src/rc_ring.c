@@ -1,6 +1,7 @@
 /* ringclimb firmware core — the control loop (see rc_ring.h). */
 #include "rc_ring.h"
 
+#include "rc_centring.h"
 #include "rc_fixed.h"
 #include "rc_pose.h"
 #include "ringclimb.h"
@@ -52,6 +53,7 @@ void rc_ring_init(rc_node_t *node)
     io->us_echo = 0;
     io->us_valid = false;
     io->fit_code = RC_ERR_RANGE;
+    io->fit_beam = false;
     io->fit_seq = 0;
     io->ticks_since_centring_tx = 0;
     for (int i = 0; i < RC_LEGS; ++i) {
@@ -98,8 +100,18 @@ void rc_ring_init(rc_node_t *node)
 static void rc_ring_fit(rc_node_t *node)
 {
     rc_ring_io_t *io = &node->io;
+    io->fit_beam = false;
     if (io->us_echo != 7u) {
         io->fit_code = RC_ERR_RANGE; /* a sensor without echo: no circle */
+    } else if (node->params.v[RC_P_CENTRING_BEAM] != 0) {
+        /* beam-aware where its model applies (the structure's centre inside every cone), else
+         * the paper's plain fit */
+        io->fit_code = rc_fit_beam3(&node->robot, io->us_um,
+                                    node->params.v[RC_P_BEAM_HALF_ANGLE_MDEG], &io->fit);
+        io->fit_beam = io->fit_code == RC_OK;
+        if (io->fit_code == RC_ERR_BEAM) {
+            io->fit_code = rc_fit_circle3(&node->robot, io->us_um, &io->fit);
+        }
     } else {
         io->fit_code = rc_fit_circle3(&node->robot, io->us_um, &io->fit);
     }
@@ -352,7 +364,7 @@ static void rc_ring_send_centring(rc_node_t *node, uint8_t interval)
         m.fit_status = io->fit_code == RC_OK ? 0u
                        : io->fit_code == RC_ERR_DEGENERATE ? 2u
                                                            : 3u;
-        m.method = 0u;
+        m.method = io->fit_beam ? 1u : 0u;
         m.valid = io->us_echo;
         m.used = io->us_echo;
         rc_ring_send(node, RC_ID(RINGCLIMB_CENTRING_N1_FRAME_ID, node->id), buf,

@@ -5,7 +5,7 @@
 
 #include "rc_types.h"
 
-#define RC_TEXT_CAP 640
+#define RC_TEXT_CAP 512
 
 typedef struct {
     char data[RC_TEXT_CAP];

@@ -27,6 +27,7 @@ enum {
     RC_ERR_RANGE = -2,        /* an input reading or value is outside its allowed range */
     RC_ERR_DEGENERATE = -3,   /* geometry is degenerate (collinear points, zero vector) */
     RC_ERR_OVERFLOW = -4,     /* a result would not fit its fixed-point format */
+    RC_ERR_BEAM = -5,         /* beam-aware centring: the model does not apply (rc_centring.h) */
     RC_ERR_LEG_SHORT = -10,   /* contour: a leg shorter than its stroke allows */
     RC_ERR_LEG_LONG = -11,    /* contour: a leg longer than its stroke allows */
     RC_ERR_JOINT_A = -12,     /* contour: leg too far from ring A's normal */

@@ -113,6 +113,10 @@ bench: $(STAMP) firmware-host
 	RINGCLIMB_CORE=$(HOST_DIR)/libringcore.so RINGCLIMB_FW=$(HOST_DIR)/ringfw \
 	  $(PY) -m hil.bench --out $(BUILD)/bench
 
+# The main job: build everything and climb in the loop (report in build/sim/).
+demo: $(STAMP) firmware-host
+	$(PY) -m host.cli sim --out $(BUILD)/sim
+
 lint: $(STAMP)
 	$(PY) -m ruff check host hil protocol tests
 

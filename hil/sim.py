@@ -1,8 +1,8 @@
 """``ringclimb sim``: a whole climb in the loop.
 
 A hub, the two firmware nodes (``ringfw --clock sim``), the plant and the oracles run in lock-step;
-the host sends the scenario's commands over CAN (or a node's console); at the end a summary
-table, and in the output folder ``report.json``, ``report.md``, ``trace.log`` (candump format,
+the host sends the commands over CAN; a progress bar while it runs; at the end a summary table,
+and in the output folder ``report.json``, ``report.md``, ``trace.log`` (candump format,
 simulated time) and plots.
 """
 
@@ -16,6 +16,7 @@ import os
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -25,7 +26,7 @@ import numpy as np
 from hil.hub import Hub, HubConfig
 from hil.oracles import Oracles
 from hil.plant.sensors import SensorConfig
-from hil.plant.structures import StraightTube, Structure
+from hil.plant.structures import Bend, Helix, PalmTrunk, SBend, StraightTube, Structure, TiltedTube
 from hil.robot import DEFAULT_ROBOT, Robot
 from hil.runner import LockStep, SocketcandClient
 from hil.sim_plant import SimPlant
@@ -69,13 +70,23 @@ class SimScenario:
     max_time_s: float = 3600.0
 
 
-def default_scenario(height_mm: int = 300) -> SimScenario:
+STRUCTURES: dict[str, Callable[[], Structure]] = {
+    "straight_tube": lambda: StraightTube(radius_m=0.15, length_m=6.0),
+    "tilted_tube": lambda: TiltedTube(),
+    "bend_30deg": lambda: Bend(),
+    "s_bend": lambda: SBend(),
+    "helix": lambda: Helix(),
+    "palm_trunk": lambda: PalmTrunk(),
+}
+
+
+def default_scenario(height_mm: int = 300, structure: str = "straight_tube") -> SimScenario:
+    """A built-in scenario: climb ``height_mm`` on ``structure``, then return home."""
     return SimScenario(
-        name=f"straight_tube_{height_mm}mm",
-        structure=StraightTube(radius_m=0.15, length_m=6.0),
-        commands=(Command(0.1, "climb", height_mm), Command(0.0, "home")),
-        expect=Expect(reach_mm=height_mm * 0.95, home_error_max_mm=2.0,
-                      max_centring_error_mm=5.0),
+        name=f"{structure}_{height_mm}mm",
+        structure=STRUCTURES[structure](),
+        commands=(Command(0.1, "climb", height_mm), Command(0.0, "home")),  # in order
+        expect=Expect(reach_mm=height_mm * 0.95, home_error_max_mm=2.0, max_centring_error_mm=5.0),
     )
 
 
@@ -103,8 +114,9 @@ class SimResult:
 
 
 class Simulation:
-    def __init__(self, scenario: SimScenario, out: Path | None, realtime: bool = False,
-                 progress: bool = True) -> None:
+    def __init__(
+        self, scenario: SimScenario, out: Path | None, realtime: bool = False, progress: bool = True
+    ) -> None:
         self.sc = scenario
         self.out = out
         self.realtime = realtime
@@ -120,8 +132,11 @@ class Simulation:
         procs = []
         consoles: dict[int, str] = {}
         for n in (1, 2):
-            p = subprocess.Popen([str(fw), "--node", str(n), "--can", spec, "--console", "pty",
-                                  "--clock", "sim"], stdout=subprocess.PIPE, text=True)
+            p = subprocess.Popen(
+                [str(fw), "--node", str(n), "--can", spec, "--console", "pty", "--clock", "sim"],
+                stdout=subprocess.PIPE,
+                text=True,
+            )
             assert p.stdout is not None
             consoles[n] = p.stdout.readline().strip().split(": ", 1)[-1]
             procs.append(p)
@@ -193,8 +208,10 @@ class Simulation:
                 if cmd.command == "climb":
                     reached_mm = 0.0
                 seq = (seq + 1) & 0xFF
-                data = sender.protect("HostCommand", {"Target": 1, "Command": COMMANDS[
-                    cmd.command], "Seq": seq, "Arg": cmd.mm})
+                data = sender.protect(
+                    "HostCommand",
+                    {"Target": 1, "Command": COMMANDS[cmd.command], "Seq": seq, "Arg": cmd.mm},
+                )
                 ls.queue_host_frame(0x010, data)
                 active = Command(t, cmd.command, cmd.mm, cmd.via)
                 log.info("t=%.2f s: %s %s", t, cmd.command, cmd.mm or "")
@@ -204,12 +221,17 @@ class Simulation:
             if self.realtime:
                 time.sleep(sc.period_ms / 1000.0)
             if ls.tick % 10 == 0:
-                records.append(Record(
-                    t, [float(x) * 1e3 for x in plant.legs],
-                    [float(v) for v in plant.pose[0][0]], [float(v) for v in plant.pose[1][0]],
-                    [c.opening for c in plant.clamps],
-                    [plant.centring_error_m(0) * 1e3, plant.centring_error_m(1) * 1e3],
-                    state["node1"].name))
+                records.append(
+                    Record(
+                        t,
+                        [float(x) * 1e3 for x in plant.legs],
+                        [float(v) for v in plant.pose[0][0]],
+                        [float(v) for v in plant.pose[1][0]],
+                        [c.opening for c in plant.clamps],
+                        [plant.centring_error_m(0) * 1e3, plant.centring_error_m(1) * 1e3],
+                        state["node1"].name,
+                    )
+                )
             reached_mm = max(reached_mm, min(plant.height_m(0), plant.height_m(1)) * 1e3)
             if plant.fallen or state["node1"] == NodeState.FAULT:
                 break
@@ -224,8 +246,9 @@ class Simulation:
         ls.close()
         client.close()
         wall = time.perf_counter() - t_wall0
-        home_err = float(max(np.linalg.norm(plant.pose[i][0] - start_poses[i][0])
-                             for i in (0, 1))) * 1e3
+        home_err = (
+            float(max(np.linalg.norm(plant.pose[i][0] - start_poses[i][0]) for i in (0, 1))) * 1e3
+        )
         max_err = max((max(r.err_mm) for r in records), default=0.0)
         ex = sc.expect
         viol = [{"t_s": v.t_s, "what": v.what} for v in plant.violations]
@@ -280,8 +303,9 @@ def write_outputs(result: SimResult, out: Path) -> None:
     for k, v in r.items():
         if isinstance(v, (int, float, str)) or v is None:
             lines.append(f"| {k} | {v} |")
-    lines += ["", "## Checks", ""] + [f"- {k}: {'ok' if v else 'FAILED'}"
-                                     for k, v in r["checks"].items()]
+    lines += ["", "## Checks", ""] + [
+        f"- {k}: {'ok' if v else 'FAILED'}" for k, v in r["checks"].items()
+    ]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     plot(result, out)
 
@@ -333,10 +357,22 @@ def plot(result: SimResult, out: Path) -> None:
 
 
 def summary(report: dict[str, Any]) -> str:
-    keys = ["scenario", "result", "target_height_mm", "reached_height_mm",
-            "returned_home_error_mm", "sim_time_s", "wall_time_s", "realtime_factor",
-            "intervals", "max_centring_error_mm", "ik_max_err_um", "fit_max_err_um", "falls",
-            "collisions"]
+    keys = [
+        "scenario",
+        "result",
+        "target_height_mm",
+        "reached_height_mm",
+        "returned_home_error_mm",
+        "sim_time_s",
+        "wall_time_s",
+        "realtime_factor",
+        "intervals",
+        "max_centring_error_mm",
+        "ik_max_err_um",
+        "fit_max_err_um",
+        "falls",
+        "collisions",
+    ]
     w = max(len(k) for k in keys)
     rows = [f"{k:<{w}}  {report[k]}" for k in keys]
     rows.append(f"{'invariant_violations':<{w}}  {len(report['invariant_violations'])}")
@@ -344,7 +380,7 @@ def summary(report: dict[str, Any]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    sc = default_scenario(args.height)
+    sc = default_scenario(args.height, args.structure)
     if args.seed is not None:
         sc = SimScenario(**{**sc.__dict__, "seed": args.seed})
     out = Path(args.out)
@@ -361,12 +397,24 @@ def run(args: argparse.Namespace) -> int:
 
 
 def register(sub: Any) -> None:
-    p = sub.add_parser("sim", help="run a climb in the loop (plant + firmware nodes)",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenario", nargs="?", default=None, help="scenario file or name")
+    p = sub.add_parser(
+        "sim",
+        help="run a climb in the loop (plant + firmware nodes)",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument(
+        "--structure",
+        choices=sorted(STRUCTURES),
+        default="straight_tube",
+        help="built-in structure to climb (default straight_tube)",
+    )
     p.add_argument("--out", default="build/sim", help="output folder (default build/sim)")
     p.add_argument("--seed", type=int, default=None)
     p.add_argument("--height", type=int, default=300, help="climb height in mm")
-    p.add_argument("--realtime", action="store_true",
-                   help="run at wall-clock speed and print the consoles' pty paths")
+    p.add_argument(
+        "--realtime",
+        action="store_true",
+        help="run at wall-clock speed and print the consoles' pty paths",
+    )
     p.set_defaults(func=run)

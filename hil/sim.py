@@ -197,13 +197,18 @@ class Simulation:
 
             bar = tqdm(total=len(queue), desc=sc.name, unit="cmd", file=sys.stderr)
         idle_since: float | None = None
+        halted_since: float | None = None
         start_poses = [plant.pose[0], plant.pose[1]]
         while ls.time_s < sc.max_time_s:
             t = ls.time_s
+            settled_states = (NodeState.IDLE, NodeState.BOOT, NodeState.STOPPED, NodeState.ESTOP,
+                              NodeState.FAULT)
             busy = state["node1"] not in (NodeState.IDLE, NodeState.BOOT)
-            if active is not None and not busy and t - active.at_s > 0.5:
+            settled = state["node1"] in settled_states
+            if active is not None and settled and t - active.at_s > 0.5:
                 active = None
-            if active is None and queue and (t >= queue[0].at_s) and not busy:
+            urgent = bool(queue) and queue[0].command in ("stop", "estop")
+            if queue and t >= queue[0].at_s and (urgent or (active is None and not busy)):
                 cmd = queue.pop(0)
                 if cmd.command == "climb":
                     reached_mm = 0.0
@@ -233,9 +238,17 @@ class Simulation:
                     )
                 )
             reached_mm = max(reached_mm, min(plant.height_m(0), plant.height_m(1)) * 1e3)
-            if plant.fallen or state["node1"] == NodeState.FAULT:
+            halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
+            if plant.fallen:
                 break
-            if not queue and active is None and not busy:
+            if halted and (not queue or queue[0].command != "resume"):
+                # watch a little longer: the free ring must clamp, nothing may move or fall
+                halted_since = t if halted_since is None else halted_since
+                if t - halted_since > 1.0:
+                    break
+            else:
+                halted_since = None
+            if not queue and active is None and settled:
                 idle_since = idle_since if idle_since is not None else t
                 if t - idle_since > 0.5:
                     break
@@ -291,6 +304,7 @@ class Simulation:
             "faults": state["faults"],
             "rejected_plant_inputs": ls.rejected_inputs,
             "final_state": state["node1"].name,
+            "final_clamps_open": [c.opening for c in plant.clamps],
         }
         return SimResult(report, records, state["intervals"])
 

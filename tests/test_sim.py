@@ -59,3 +59,29 @@ def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
         timeout=60,
     )
     assert dec.returncode == 0 and "SimTick(" in dec.stdout and "IkLegs_N1(" in dec.stdout
+
+
+def _run(ringfw: Path, monkeypatch: object, *commands: object) -> dict:
+    from hil.plant.structures import StraightTube
+    from hil.sim import Command, Expect, SimScenario, Simulation
+
+    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))  # type: ignore[attr-defined]
+    sc = SimScenario(name="interrupted", structure=StraightTube(radius_m=0.15, length_m=6.0),
+                     commands=tuple(Command(*c) for c in commands),  # type: ignore[misc]
+                     expect=Expect())
+    return Simulation(sc, None, progress=False).run().report
+
+
+def test_stop_mid_phase_finishes_the_interval_and_clamps(ringfw: Path, monkeypatch) -> None:
+    r = _run(ringfw, monkeypatch, (0.1, "climb", 500), (6.0, "stop"))
+    assert r["final_state"] == "STOPPED", r
+    assert r["invariant_violations"] == [] and r["falls"] == 0
+    assert r["reached_height_mm"] > 50.0 or r["intervals"] >= 2
+
+
+def test_estop_mid_motion_freezes_legs_and_clamps(ringfw: Path, monkeypatch) -> None:
+    r = _run(ringfw, monkeypatch, (0.1, "climb", 500), (6.5, "estop"))
+    assert r["final_state"] == "ESTOP", r
+    assert r["invariant_violations"] == [] and r["falls"] == 0
+    assert r["final_clamps_open"] == [0.0, 0.0]  # the free ring clamped
+    assert r["sim_time_s"] < 10

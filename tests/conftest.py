@@ -35,3 +35,27 @@ def ringfw() -> Path:
     if not path.exists():
         pytest.fail(f"{path} not found: run `make firmware`")
     return path
+
+
+def require_target() -> None:
+    """Skip (loudly) without the Cortex-M4 toolchain and qemu; under CI=true that is a failure."""
+    import logging
+
+    from hil import target as tgt
+
+    reason = tgt.toolchain_missing()
+    if reason is None:
+        return
+    logging.getLogger(__name__).warning("%s", reason)
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"CI=true and the target toolchain is missing: {reason}")
+    pytest.skip(reason)
+
+
+@pytest.fixture(scope="module")
+def build_dir() -> Path:
+    """The target images, built once per module (requires the toolchain)."""
+    from hil import target as tgt
+
+    require_target()
+    return tgt.build()

@@ -8,7 +8,6 @@ Skipped when arm-none-eabi-gcc or qemu-system-arm is missing (a failure under CI
 from __future__ import annotations
 
 import logging
-import os
 import subprocess
 from pathlib import Path
 
@@ -22,20 +21,6 @@ log = logging.getLogger(__name__)
 PORT = ROOT / "firmware" / "port" / "cortex-m4"
 
 
-def require_target() -> None:
-    reason = tgt.toolchain_missing()
-    if reason is None:
-        return
-    log.warning("%s", reason)
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"CI=true and the target toolchain is missing: {reason}")
-    pytest.skip(reason)
-
-
-@pytest.fixture(scope="module")
-def build_dir() -> Path:
-    require_target()
-    return tgt.build()
 
 
 def objects(build_dir: Path) -> tuple[list[Path], list[Path]]:

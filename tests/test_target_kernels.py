@@ -9,7 +9,6 @@ summary; under CI=true a missing toolchain is a failure.
 from __future__ import annotations
 
 import logging
-import os
 import subprocess
 from pathlib import Path
 
@@ -36,20 +35,6 @@ log = logging.getLogger(__name__)
 N_VECTORS = 10_000
 
 
-def require_target() -> None:
-    reason = tgt.toolchain_missing()
-    if reason is None:
-        return
-    log.warning("%s", reason)
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"CI=true and the target toolchain is missing: {reason}")
-    pytest.skip(reason)
-
-
-@pytest.fixture(scope="module")
-def build_dir() -> Path:
-    require_target()
-    return tgt.build()
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,7 @@
  * With M = J^T J (normalised), the guard takes an upper bound of lambda_max(M), sets
  * s = bound / cond_max^2 (rounded up, plus rounding margins), and proves M - s I positive definite
  * by symmetric elimination (every pivot > eps).  Success certifies lambda_min > lambda_max /
- * cond_max^2, i.e. cond(J) < cond_max, so the verdict is conservative against the float
+ * cond_max^2, i.e. cond(J) < cond_max, so the verdict is conservative against the float64
  * reference.  Two bounds are tried in turn: trace(M) (cheap, certifies well-conditioned poses),
  * then ||M^4||_F^(1/4) (tight).  A pose is refused only when the tight bound fails, so the guard
  * may refuse poses whose true condition number lies within a factor 6^(1/16) ~ 1.12 below the

@@ -14,9 +14,11 @@ Models (``SensorConfig.model``):
   boundary: the ray set is the axis, the foot direction (when inside) and ``boundary_rays``
   boundary rays with a parabolic refinement of the boundary minimum (exact for the foot case;
   ~1 µm on the boundary). On a rough surface (palm bark) an interior grid of rays every
-  ``interior_step_deg`` (2°) is added and the plain minimum taken (resolution: the bark between
-  rays).
-* ``"beam_axis"`` — the paper's model: the first hit of the beam axis.
+  ``interior_step_deg`` (2°) is added, each ray's hit refined by one Newton step on the bark,
+  and the plain minimum taken: within 0.2 mm of the exact nearest echo for the default bark
+  (bark peaks between rays, and the single step).
+* ``"beam_axis"`` — the paper's model: the first hit of the beam axis (refined like the cone's
+  rays, so the cone's reading never exceeds it).
 
 Readings: true distance + Gaussian noise (σ ``noise_mm``, from the plant's seeded generator),
 rounded to ``quantum_mm``; no echo (``echo = False``, value 0) when no surface is in the beam or
@@ -175,7 +177,8 @@ class UltrasonicModel:
         is in the beam. ``tube`` is the structure's local model near the ring."""
         q, b = self.apex_and_axis(p, R, k)
         if (model or self.config.model) == "beam_axis":
-            return float(tube.ray_hit(q, b[None, :])[0])
+            steps = 1 if tube.structure.roughness_amplitude > 0.0 else 2
+            return float(tube.ray_hit(q, b[None, :], newton_steps=steps)[0])
         return self._cone_range(tube, q, b, R[:, 2])
 
     def _cone_range(self, tube: LocalTube, q: FloatArray, b: FloatArray, z: FloatArray) -> float:
@@ -188,7 +191,9 @@ class UltrasonicModel:
             parts = [self._interior @ basis, self._boundary_rough @ basis]
             if foot_in:
                 parts.append(foot[None, :])
-            t = tube.ray_hit(q, np.concatenate(parts), newton_steps=2)
+            # one Newton step on the bark, as the beam-axis model: the axis is the first ray,
+            # so the cone's reading never exceeds the beam axis's
+            t = tube.ray_hit(q, np.concatenate(parts), newton_steps=1)
             return math.nan if np.all(np.isnan(t)) else float(np.nanmin(t))
         if foot_in:
             # Smooth surface: the nearest point is the foot of the perpendicular, at the radial

@@ -357,10 +357,13 @@ class LocalTube:
             r = r + st.roughness(self.s0 + u, phi)
         return r
 
-    def signed_distance(self, x: ArrayLike) -> FloatArray:
-        """Radial distance to the surface (m), > 0 in the air; points ``(..., 3)``."""
+    def signed_distance(self, x: ArrayLike, bark: bool = True) -> FloatArray:
+        """Radial distance to the surface (m), > 0 in the air; points ``(..., 3)``. With
+        ``bark=False`` to the smooth surface (radius ``r0 + dr0 u``)."""
         X = np.asarray(x, dtype=np.float64)
         u, rv, rho = self.radial(X)
+        if not bark:
+            return rho - (self.r0 + self.dr0 * u)
         return rho - self.surface_radius(u, rv)
 
     def cylinder_hit(self, q: FloatArray, D: FloatArray) -> FloatArray:
@@ -635,11 +638,12 @@ class SBend(_PathStructure):
 
 @dataclass(frozen=True)
 class Helix(Structure):
-    """A tube whose centre line is a right-handed helix about the world z axis through
-    ``(−helix_radius, 0)``, starting at the origin: ``c(s) = (a cos ωs − a, a sin ωs, b ω s)`` with
-    ``a`` the helix radius, ``b = pitch/2π``, ``ω = 1/√(a² + b²)``. Curvature ``a/(a² + b²)``
-    (radius 3.34 m for the defaults), torsion ``b/(a² + b²)``; the tangent leans
-    ``atan(a/b)`` (17.4°) from vertical."""
+    """A tube whose centre line is a right-handed helix about a vertical axis, after a straight
+    lead-in of ``straight_before_m`` along the helix's starting tangent (so a robot can be set
+    up on a straight piece). With ``σ = s − straight_before_m ≥ 0``:
+    ``c = c0 + (a cos ωσ − a, a sin ωσ, b ω σ)``, ``a`` the helix radius, ``b = pitch/2π``,
+    ``ω = 1/√(a² + b²)``. Curvature ``a/(a² + b²)`` (radius 3.34 m for the defaults), torsion
+    ``b/(a² + b²)``; the tangent leans ``atan(a/b)`` (17.4°) from vertical all along."""
 
     kind: ClassVar[str] = "helix"
     radius_m: float = param(0.15, lo=0.0, lo_open=True, unit="m", doc=RADIUS_DOC)
@@ -647,11 +651,13 @@ class Helix(Structure):
                                   doc="radius of the helix the centre line winds on")
     pitch_m: float = param(6.0, lo=0.0, lo_open=True, hi=100.0, unit="m",
                            doc="rise per turn of the centre line")
-    length_m: float = param(6.0, lo=1.0, hi=100.0, unit="m", doc="arc length of the tube")
+    length_m: float = param(6.0, lo=1.0, hi=100.0, unit="m", doc="arc length of the helix")
+    straight_before_m: float = param(1.0, lo=0.0, hi=50.0, unit="m",
+                                     doc="straight lead-in along the helix's first tangent")
 
     @property
     def length(self) -> float:
-        return self.length_m
+        return self.straight_before_m + self.length_m
 
     def _consts(self) -> tuple[float, float, float]:
         a = self.helix_radius_m
@@ -660,12 +666,23 @@ class Helix(Structure):
 
     def _eval(self, s: FloatArray) -> tuple[FloatArray, ...]:
         a, b, w = self._consts()
-        th = w * s
+        sig = s - self.straight_before_m
+        lead = sig < 0.0
+        th = w * np.maximum(sig, 0.0)
         cs, sn = np.cos(th), np.sin(th)
         c = np.stack([a * cs - a, a * sn, b * th], axis=-1)
         t = np.stack([-a * w * sn, a * w * cs, np.full(s.shape, b * w)], axis=-1)
         k = np.stack([-a * w * w * cs, -a * w * w * sn, np.zeros(s.shape)], axis=-1)
+        if lead.any():
+            c = np.where(lead[:, None], sig[:, None] * t, c)
+            k = np.where(lead[:, None], 0.0, k)
+        c = c + self._origin()
         return c, t, k, np.full(s.shape, self.radius_m), np.zeros(s.shape)
+
+    def _origin(self) -> FloatArray:
+        """Where the helix starts, so that the lead-in starts at the world origin."""
+        a, b, w = self._consts()
+        return self.straight_before_m * np.array([0.0, a * w, b * w])
 
     def min_curvature_radius(self) -> float:
         a, b, _ = self._consts()
@@ -673,8 +690,8 @@ class Helix(Structure):
 
     def describe(self) -> str:
         return (f"helix a = {self.helix_radius_m:g} m, pitch {self.pitch_m:g} m "
-                f"(curvature radius {self.min_curvature_radius():.2f} m), "
-                f"r = {self.radius_m * 1e3:.0f} mm")
+                f"(curvature radius {self.min_curvature_radius():.2f} m) after a "
+                f"{self.straight_before_m:g} m lead-in, r = {self.radius_m * 1e3:.0f} mm")
 
 
 # --------------------------------------------------------------------------------------------
@@ -690,7 +707,8 @@ class PalmTrunk(Structure):
     height ``h``: ``c(h) = h d + bow_m sin(π h / bow_length_m) e`` with ``e`` the horizontal
     direction ``bow_azimuth_deg`` made normal to ``d`` (one half-wave over ``bow_length_m``: a
     smooth sideways curve; radius of curvature ``bow_length²/(π² bow_m)`` = 16 m for the
-    defaults). The arc length ``s(h)`` is tabulated (Simpson, 1 mm) and inverted by interpolation.
+    defaults). The arc length ``s(h)`` is tabulated (Simpson, 1 cm) and inverted by cubic
+    Hermite interpolation (exact slopes at the nodes: |c'(s)| = 1 to ~1e-10).
 
     Radius ``r = radius_base_m`` at h = 0 tapering linearly to ``radius_top_m`` at
     ``taper_height_m`` and constant above. Bark: ``δr(s, φ) = Σ_k a_k cos(m_k φ + 2π s/λ_k + ψ_k)``
@@ -744,26 +762,40 @@ class PalmTrunk(Structure):
             n = float(np.linalg.norm(e))
         return d, e / n, math.pi / self.bow_length_m
 
-    def _table(self) -> tuple[FloatArray, FloatArray]:
+    def _speed(self, h: FloatArray) -> FloatArray:
+        """``|dc/dh|``."""
+        _, _, w = self._axes()
+        return np.sqrt(1.0 + (self.bow_m * w * np.cos(w * h)) ** 2)
+
+    def _table(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Nodes ``(s_k, h_k, dh/ds_k)`` every 1 cm of height (Simpson per interval)."""
         tab = self._cache.get("arc")
         if tab is None:
-            d, e, w = self._axes()
             lo, hi = -_END_MARGIN_M, self.length_m + _END_MARGIN_M
-            n = int(math.ceil((hi - lo) / 0.001)) + 1
+            n = int(math.ceil((hi - lo) / 0.01)) + 1
             h = np.linspace(lo, hi, n)
-            speed = lambda x: np.sqrt(1.0 + (self.bow_m * w * np.cos(w * x)) ** 2)  # noqa: E731
             dh = h[1] - h[0]
-            seg = dh / 6.0 * (speed(h[:-1]) + 4.0 * speed(h[:-1] + 0.5 * dh) + speed(h[1:]))
+            sp = self._speed
+            seg = dh / 6.0 * (sp(h[:-1]) + 4.0 * sp(h[:-1] + 0.5 * dh) + sp(h[1:]))
             s_of_h = np.concatenate([[0.0], np.cumsum(seg)])
-            s_of_h -= np.interp(0.0, h, s_of_h)  # s = 0 at the base (h = 0)
-            tab = (s_of_h, h)
+            k0 = int(np.argmin(np.abs(h)))  # the node at h = 0
+            s_of_h -= s_of_h[k0]
+            tab = (s_of_h, h, 1.0 / sp(h))
             self._cache["arc"] = tab
         return tab
 
     def height_of(self, s: ArrayLike) -> FloatArray:
-        """Height ``h`` along the lean axis at arc length ``s``."""
-        s_tab, h_tab = self._table()
-        return np.interp(np.asarray(s, dtype=np.float64), s_tab, h_tab)
+        """Height ``h`` along the lean axis at arc length ``s`` (cubic Hermite interpolation of
+        the tabulated inverse, with the exact slopes ``dh/ds = 1/|dc/dh|`` at the nodes)."""
+        s_tab, h_tab, m_tab = self._table()
+        s_arr = np.asarray(s, dtype=np.float64)
+        k = np.clip(np.searchsorted(s_tab, s_arr, side="right") - 1, 0, s_tab.size - 2)
+        s0, s1 = s_tab[k], s_tab[k + 1]
+        d = s1 - s0
+        t = (s_arr - s0) / d
+        t2, t3 = t * t, t * t * t
+        return ((2 * t3 - 3 * t2 + 1) * h_tab[k] + (t3 - 2 * t2 + t) * d * m_tab[k]
+                + (-2 * t3 + 3 * t2) * h_tab[k + 1] + (t3 - t2) * d * m_tab[k + 1])
 
     def _eval(self, s: FloatArray) -> tuple[FloatArray, ...]:
         d, e, w = self._axes()

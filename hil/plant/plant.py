@@ -1,0 +1,524 @@
+"""The robot on its structure: both rings' poses, legs, clamps, sensors, stepped in simulated time.
+
+:class:`Plant` owns simulated time (integer microseconds; :attr:`Plant.t_us`). Each call of
+:meth:`Plant.step` (or :meth:`Plant.step_us`) advances one control period:
+
+1. the clamps travel toward their commanded state (``clamp_release[i]``: True = released/open);
+2. which rings hold is decided (all pads in contact). Neither → the robot falls: flagged, and the
+   plant stops simulating motion. Both → the legs are blocked (they stall against the clamps; a
+   setpoint away from the position is the ``legs_driven_while_both_clamped`` violation);
+3. the legs follow their setpoints (rate-limited); if they moved, the free ring is placed by
+   forward kinematics from the holding ring, seeded with its previous pose (pose of B in A when A
+   holds, of A in B when B holds: :func:`hil.plant.kinematics.swapped`). A step whose lengths no
+   nearby pose satisfies is undone and flagged (``kinematics``);
+4. the sensors due in ``(t − dt, t]`` fire, measuring from the ring poses at the end of the step;
+5. the invariants are checked (:mod:`hil.plant.invariants`) and the outputs returned.
+
+Geometry per ring is cached and recomputed only when the ring moved: the held ring costs nothing.
+Each ring keeps a :class:`hil.plant.structures.LocalTube` anchored within ``reanchor_mm`` of the
+centre line's crossing of its plane.
+"""
+
+# ruff: noqa: N803, N806
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig, LegFaultHook
+from hil.plant.invariants import InvariantMonitor, TickState, Violation
+from hil.plant.kinematics import PoseSolver, swapped
+from hil.plant.params import param
+from hil.plant.sensors import SensorConfig, UltrasonicModel
+from hil.plant.structures import LocalTube, Structure, ring_frame_on
+from hil.reference.ik import ik
+from hil.robot import DEFAULT_ROBOT, UM, Robot
+
+FloatArray = NDArray[np.float64]
+
+log = logging.getLogger(__name__)
+
+RING_A, RING_B = 0, 1
+
+
+@dataclass(frozen=True)
+class StartPose:
+    """Where the robot is put on the structure (scenario table ``[start]``), both rings clamped.
+
+    Ring A is centred on the centre line at ``s_m`` with its normal along the tangent and its x
+    axis the structure's ``n1`` turned by ``yaw_deg``. Ring B is ``height_mm`` above A's plane:
+
+    * ``mode = "neutral"`` (default): B at the neutral pose ``p = (0, 0, height)``, ``R = I`` in
+      A: all legs equal, so a controller that takes its start pose from the leg lengths is exact
+      (off the centre line where the structure already curves at the start: ~h²κ/2, 1.7 mm on
+      the default palm; every shipped structure starts straight or nearly so);
+    * ``mode = "centred"``: B centred where the centre line crosses the plane ``height_mm`` above
+      A, its normal along the tangent there, its x axis A's x made normal to it (as the clamps
+      would set it on a curve; the legs then differ).
+
+    The legs are then rounded to the feedback quantum and B placed by forward kinematics, so the
+    start agrees with the legs to the last micrometre."""
+
+    mode: str = param("neutral", choices=("neutral", "centred"), doc="how ring B is placed")
+
+    s_m: float = param(0.5, lo=0.0, hi=100.0, unit="m",
+                       doc="ring A's centre along the centre line (arc length)")
+    height_mm: float = param(350.0, lo=100.0, hi=1000.0, unit="mm",
+                             doc="ring B above ring A along A's normal (neutral pose)")
+    yaw_deg: float = param(0.0, lo=-180.0, hi=180.0, unit="deg",
+                           doc="rotation of the rings about the centre line")
+
+
+@dataclass(frozen=True)
+class PlantConfig:
+    robot: Robot = field(default_factory=lambda: DEFAULT_ROBOT)
+    sensors: SensorConfig = field(default_factory=SensorConfig)
+    legs: LegConfig = field(default_factory=LegConfig)
+    clamps: ClampConfig = field(default_factory=ClampConfig)
+    start: StartPose = field(default_factory=StartPose)
+    fk_solver: str = "fast"  # "fast" (hil.plant.kinematics) or "reference" (hil.reference.fk)
+    reanchor_mm: float = 10.0  # re-anchor a ring's local model when its section moves this far
+    gap_samples: int = 72  # points on a ring's inner circle for the contact check (+ parabola)
+    check_invariants: bool = True
+
+
+@dataclass(frozen=True)
+class SensorEvent:
+    """One completed ultrasonic reading."""
+
+    ring: int  # 0 = A, 1 = B
+    sensor: int  # 0..2 (90°, 210°, 330°)
+    t_us: int
+    value_um: int  # quantised reading, 0 without echo
+    echo: bool
+    true_m: float  # noise-free geometric range (NaN: nothing in the beam)
+
+
+@dataclass(frozen=True)
+class PlantOutputs:
+    """What the plant's sensors report after a step: the content of the sim I/O frames
+    (``SimLegPos*``, ``SimClampIn_N*``, ``SimUltrasonic_N*``)."""
+
+    tick: int
+    t_us: int
+    leg_pos_10um: tuple[int, ...]  # (6,) quantised lengths, 10 µm units
+    leg_end_stop: int  # bit i = leg i+1 at a mechanical end stop
+    leg_drive_fault: int  # bit i = leg i+1 drive fault (fault hook)
+    pad_contact: tuple[int, int]  # per ring, bit k = pad k+1 contact switch
+    closed_switch: tuple[bool, bool]
+    open_switch: tuple[bool, bool]
+    us_um: tuple[tuple[int, ...], tuple[int, ...]]  # latest reading per ring and sensor (µm)
+    us_echo: tuple[tuple[bool, ...], tuple[bool, ...]]
+    us_time_us: tuple[tuple[int, ...], tuple[int, ...]]  # when each latest reading fired (−1)
+    us_updated: tuple[bool, bool]  # a reading of that ring completed in this step
+    events: tuple[SensorEvent, ...]
+    new_violations: tuple[Violation, ...]
+    fallen: bool
+
+    @property
+    def leg_pos_m(self) -> FloatArray:
+        return np.asarray(self.leg_pos_10um, dtype=np.float64) * 1e-5
+
+
+@dataclass(frozen=True)
+class PlantTruth:
+    """The simulator's ground truth at the current tick (for oracles and reports)."""
+
+    tick: int
+    t_us: int
+    p: FloatArray  # (2, 3) ring centres, world (m)
+    R: FloatArray  # (2, 3, 3) ring axes, world (columns)
+    holding: tuple[bool, bool]
+    clamp_fraction: tuple[float, float]  # 0 open … 1 closed
+    leg_lengths_m: FloatArray  # (6,) true lengths
+    s_m: tuple[float, float]  # centre-line parameter of each ring's section
+    section_m: FloatArray  # (2, 2) structure centre in each ring's plane, ring coordinates
+    centring_error_m: tuple[float, float]  # |section|
+    gap_m: tuple[float, float]  # min distance of each ring's inner circle to the surface (on a
+    # rough structure: to the smooth surface minus the bark's bound, a safe lower bound)
+    fallen: bool
+
+    @property
+    def b_in_a(self) -> tuple[FloatArray, FloatArray]:
+        """Pose of ring B in ring A's frame (the firmware's pose when A is clamped)."""
+        RA = self.R[0]
+        return RA.T @ (self.p[1] - self.p[0]), RA.T @ self.R[1]
+
+    @property
+    def a_in_b(self) -> tuple[FloatArray, FloatArray]:
+        """Pose of ring A in ring B's frame (the firmware's pose when only B is clamped)."""
+        RB = self.R[1]
+        return RB.T @ (self.p[0] - self.p[1]), RB.T @ self.R[0]
+
+
+@dataclass
+class _RingGeometry:
+    p: FloatArray
+    R: FloatArray
+    tube: LocalTube
+    u: float = 0.0  # section parameter relative to tube.s0
+    section: FloatArray = field(default_factory=lambda: np.zeros(2))
+    gap: float | None = None
+    pad_gaps: tuple[float, ...] | None = None
+    ranges: list[float | None] = field(default_factory=lambda: [None, None, None])
+
+
+@dataclass(frozen=True)
+class PlantInputs:
+    """One step's commands (decoded ``SimLegSet*`` and ``SimClampOut_N*`` frames)."""
+
+    leg_setpoints_m: tuple[float, ...] | None = None
+    legs_enabled: bool = True
+    clamp_release: tuple[bool, bool] = (False, False)
+
+    @classmethod
+    def from_frames(cls, leg_set_10um: Sequence[int] | None, legs_enabled: bool,
+                    release_a: bool, release_b: bool) -> PlantInputs:
+        sp = None if leg_set_10um is None else tuple(v * 1e-5 for v in leg_set_10um)
+        return cls(sp, bool(legs_enabled), (bool(release_a), bool(release_b)))
+
+
+class Plant:
+    """The simulated robot on its structure (module docstring)."""
+
+    def __init__(self, structure: Structure, config: PlantConfig | None = None, seed: int = 0,
+                 fault_hook: LegFaultHook | None = None) -> None:
+        self.structure = structure
+        self.config = cfg = config or PlantConfig()
+        self.robot = robot = cfg.robot
+        self.rng = np.random.default_rng(seed)
+        self.seed = seed
+        self.sensors = UltrasonicModel(robot, cfg.sensors)
+        self.schedules = (self.sensors.schedule(RING_A), self.sensors.schedule(RING_B))
+        use_ref = cfg.fk_solver == "reference"
+        if cfg.fk_solver not in ("fast", "reference"):
+            raise ValueError(f"fk_solver must be 'fast' or 'reference', got {cfg.fk_solver!r}")
+        self._solvers = (PoseSolver(robot, use_reference=use_ref),
+                         PoseSolver(swapped(robot), use_reference=use_ref))
+        self._reanchor_m = cfg.reanchor_mm * 1e-3
+        psi = 2.0 * np.pi * np.arange(cfg.gap_samples) / cfg.gap_samples
+        self._circle = np.stack([np.cos(psi), np.sin(psi)])  # (2, n)
+        pad = np.deg2rad(np.asarray(cfg.clamps.pad_angles_deg, dtype=np.float64))
+        self._pad_dirs = np.stack([np.cos(pad), np.sin(pad), np.zeros_like(pad)], axis=1)
+        self._inner_m = robot.ring_inner_radius_um * UM
+
+        # initial pose: A on the centre line, B above it (StartPose), legs on the feedback grid
+        start = cfg.start
+        pA, RA = ring_frame_on(structure, start.s_m, start.yaw_deg)
+        h = start.height_mm * 1e-3
+        p_rel, R_rel = np.array([0.0, 0.0, h]), np.eye(3)
+        if start.mode == "centred":
+            zA = RA[:, 2]
+            sB = float(structure.plane_crossing(pA + h * zA, zA, start.s_m + h))
+            evB = structure.evaluate(np.array(sB))
+            zB = evB.tangent
+            xB = RA[:, 0] - float(RA[:, 0] @ zB) * zB
+            xB /= np.linalg.norm(xB)
+            RB = np.stack([xB, np.cross(zB, xB), zB], axis=-1)
+            p_rel, R_rel = RA.T @ (evB.centre - pA), RA.T @ RB
+        quantum = cfg.legs.quantum_um * UM
+        legs0 = np.rint(ik(robot, p_rel, R_rel) / quantum) * quantum
+        lo, hi = robot.leg_min_um * UM, robot.leg_max_um * UM
+        if np.any(legs0 < lo) or np.any(legs0 > hi):
+            raise ValueError(
+                f"start height {start.height_mm:g} mm ({start.mode}) puts the legs at "
+                f"{legs0.min() * 1e3:.2f}–{legs0.max() * 1e3:.2f} mm, outside the stroke "
+                f"{lo * 1e3:g}–{hi * 1e3:g} mm")
+        sol = self._solvers[RING_A].solve(legs0, p_rel, R_rel)
+        if not sol.ok:
+            raise ValueError(f"no start pose for legs {legs0}: {sol.reason}")
+        self.legs = LegActuators(robot, cfg.legs, legs0, fault_hook)
+        self.clamps = (Clamp(cfg.clamps, closed=True), Clamp(cfg.clamps, closed=True))
+        self._rings = [self._new_geometry(pA, RA), self._new_geometry(pA + RA @ sol.p, RA @ sol.R)]
+
+        self.t_us = 0
+        self.tick = 0
+        self.fallen = False
+        self.monitor = InvariantMonitor(robot, cfg.legs.deadband_um * UM)
+        self._kin_error = ""
+        self._legs_enabled = True
+        self._last_rel: tuple[int, int, FloatArray, FloatArray] | None = None
+        self._moved_by_hand = False
+        self.fk_iterations = 0
+        n = self.sensors.n_sensors
+        self._us_m = [[0.0] * n, [0.0] * n]
+        self._us_echo = [[False] * n, [False] * n]
+        self._us_t = [[-1] * n, [-1] * n]
+        self._us_um: tuple[tuple[int, ...], ...] = ((0,) * n, (0,) * n)
+        self._us_echo_t: tuple[tuple[bool, ...], ...] = ((False,) * n, (False,) * n)
+        self._us_t_t: tuple[tuple[int, ...], ...] = ((-1,) * n, (-1,) * n)
+        for r in range(2):
+            if not self._holding(r):
+                gaps = self._pad_gaps(r)
+                raise ValueError(
+                    f"ring {'AB'[r]}'s pads do not reach the structure at the start (pad gaps "
+                    f"{np.round(np.array(gaps) * 1e3, 1)} mm, reach "
+                    f"{cfg.clamps.pad_reach_mm:g} mm)")
+            if not self._gap(r) > 0.0:
+                raise ValueError(f"ring {'AB'[r]} touches the structure at the start")
+        self._last_events = self._fire(-1, 0)
+
+    # ---- geometry ---------------------------------------------------------------------------
+    def _new_geometry(self, p: FloatArray, R: FloatArray) -> _RingGeometry:
+        _, s = self.structure.cross_section(p, R)
+        g = _RingGeometry(p=p, R=R, tube=self.structure.local_tube(float(s)))
+        self._update_section(g)
+        return g
+
+    def _update_section(self, g: _RingGeometry) -> None:
+        """Solve ``(C(u) − p)·z = 0`` on the local model; re-anchor when ``|u|`` is large."""
+        for attempt in range(8):
+            tube = g.tube
+            z = g.R[:, 2]
+            a0 = float((tube.c0 - g.p) @ z)
+            a1 = float(tube.t0 @ z)
+            a2 = float(tube.k0 @ z)
+            u = g.u
+            for _ in range(8):
+                f = a0 + u * (a1 + 0.5 * a2 * u)
+                fp = a1 + a2 * u
+                du = -f / fp if abs(fp) > 1e-3 else 0.0
+                u += du
+                if abs(du) < 1e-13:
+                    break
+            g.u = u
+            if abs(u) <= self._reanchor_m or attempt == 7:
+                break
+            g.tube = self.structure.local_tube(tube.s0 + u)
+            g.u = 0.0
+        tube = g.tube
+        c = tube.c0 + u_vec(tube, g.u)
+        local = g.R.T @ (c - g.p)
+        g.section = local[:2]
+
+    def _set_pose(self, r: int, p: FloatArray, R: FloatArray) -> None:
+        g = self._rings[r]
+        # One Newton-Schulz polar step keeps R orthonormal to rounding: without it the error of
+        # the held ring's R (R Rᵀ ≠ I) enters the free ring's pose at every tick and compounds
+        # at every change of roles.
+        R = 0.5 * R @ (3.0 * np.eye(3) - R.T @ R)
+        g.p, g.R = p, R
+        g.gap = None
+        g.pad_gaps = None
+        g.ranges = [None] * self.sensors.n_sensors
+        self._update_section(g)
+
+    def _gap(self, r: int) -> float:
+        g = self._rings[r]
+        if g.gap is None:
+            pts = g.p[:, None] + self._inner_m * (g.R[:, :2] @ self._circle)  # (3, n)
+            d = g.tube.signed_distance(pts.T, bark=False)
+            j = int(np.argmin(d))
+            n = d.shape[0]
+            fm, f0, fp = float(d[j - 1]), float(d[j]), float(d[(j + 1) % n])
+            den = fm - 2.0 * f0 + fp  # parabola through the minimum and its neighbours
+            gap = f0 - (fp - fm) ** 2 / (8.0 * den) if den > 0.0 else f0
+            # bark: its bound, not sampled (72 points do not resolve 8–60 mm ridges anyway)
+            g.gap = gap - self.structure.roughness_amplitude
+        return g.gap
+
+    def _pad_gaps(self, r: int) -> tuple[float, ...]:
+        """Distance from each pad's rest position (ring inner edge) to the surface along the
+        pad (m; NaN: the pad misses the structure)."""
+        g = self._rings[r]
+        if g.pad_gaps is None:
+            e = self._pad_dirs @ g.R.T  # (3 pads, 3)
+            q = g.p + self._inner_m * e
+            g.pad_gaps = tuple(g.tube.ray_hit(q, -e).tolist())
+        return g.pad_gaps
+
+    def _contacts(self, r: int) -> tuple[bool, ...]:
+        c = self.clamps[r]
+        if c.travel_us == 0:
+            return (False,) * len(self._pad_dirs)
+        return c.contacts(self._pad_gaps(r))
+
+    def _holding(self, r: int) -> bool:
+        return all(self._contacts(r))
+
+    def _range(self, r: int, k: int) -> float:
+        g = self._rings[r]
+        v = g.ranges[k]
+        if v is None:
+            v = self.sensors.true_range(g.tube, g.p, g.R, k)
+            g.ranges[k] = v
+        return v
+
+    # ---- stepping ---------------------------------------------------------------------------
+    def step(self, dt_s: float, leg_setpoints_m: ArrayLike | None = None,
+             clamp_release: Sequence[bool] = (False, False),
+             legs_enabled: bool = True) -> PlantOutputs:
+        """Advance ``dt_s`` seconds (rounded to whole µs) with these commands (SI units)."""
+        return self.step_us(int(round(dt_s * 1e6)), leg_setpoints_m, clamp_release, legs_enabled)
+
+    def step_inputs(self, inputs: PlantInputs, dt_us: int | None = None) -> PlantOutputs:
+        dt = dt_us if dt_us is not None else 20_000
+        return self.step_us(dt, inputs.leg_setpoints_m, inputs.clamp_release,
+                            inputs.legs_enabled)
+
+    def step_us(self, dt_us: int, leg_setpoints_m: ArrayLike | None = None,
+                clamp_release: Sequence[bool] = (False, False),
+                legs_enabled: bool = True) -> PlantOutputs:
+        if dt_us <= 0:
+            raise ValueError(f"dt must be positive, got {dt_us} µs")
+        sp = None if leg_setpoints_m is None else np.asarray(leg_setpoints_m,
+                                                             dtype=np.float64).reshape(6)
+        t0, t1 = self.t_us, self.t_us + dt_us
+        self._kin_error = ""
+        self._legs_enabled = bool(legs_enabled)
+        if not self.fallen:
+            for r in range(2):
+                self.clamps[r].step(dt_us, bool(clamp_release[r]))
+            hold = (self._holding(RING_A), self._holding(RING_B))
+            if not (hold[0] or hold[1]):
+                self.fallen = True
+                self.legs.setpoint_m = sp
+                log.error("t = %.3f s: no ring holds: the robot falls", t1 * 1e-6)
+            else:
+                before = self.legs.position_m.copy()
+                moved = self.legs.step(t1, dt_us, sp, legs_enabled, blocked=hold[0] and hold[1])
+                if moved:
+                    self._place_free(RING_A if hold[0] else RING_B, before)
+        else:
+            self.legs.setpoint_m = sp
+        self.t_us, self.tick = t1, self.tick + 1
+        events = self._fire(t0, t1)
+        self._last_events = events
+        new: tuple[Violation, ...] = ()
+        if self.config.check_invariants:
+            new = tuple(self.monitor.update(self.tick_state()))
+        return self.outputs(events, new)
+
+    def _place_free(self, base: int, lengths_before: FloatArray) -> None:
+        free = 1 - base
+        gb, gf = self._rings[base], self._rings[free]
+        p_rel = gb.R.T @ (gf.p - gb.p)
+        R_rel = gb.R.T @ gf.R
+        # Seed with a constant-velocity prediction from the previous tick's move (when the same
+        # ring was free and moved then): Newton then usually converges in one step.
+        p_seed, R_seed = p_rel, R_rel
+        prev = self._last_rel
+        solver = self._solvers[base]
+        if prev is not None and prev[0] == base and prev[1] == self.tick - 1:
+            p_seed = 2.0 * p_rel - prev[2]
+            R_seed = (R_rel @ prev[3].T) @ R_rel
+        if prev is None or prev[0] != base or self._moved_by_hand:
+            solver.reset()
+            self._moved_by_hand = False
+        sol = solver.solve(self.legs.position_m, p_seed, R_seed)
+        self.fk_iterations += sol.iterations
+        self._last_rel = (base, self.tick, p_rel, R_rel)
+        if not sol.ok:
+            self._kin_error = sol.reason
+            log.debug("t = %.3f s: forward kinematics failed (%s): leg step undone",
+                      self.t_us * 1e-6, sol.reason)
+            self.legs.restore(lengths_before)
+            return
+        self._set_pose(free, gb.p + gb.R @ sol.p, gb.R @ sol.R)
+
+    def _fire(self, t0: int, t1: int) -> tuple[SensorEvent, ...]:
+        out = []
+        for r in range(2):
+            for k, tf in self.schedules[r].fired(t0, t1):
+                true = self._range(r, k)
+                v, echo = self.sensors.measure(true, self.rng)
+                vu = int(round(v * 1e6)) if echo else 0
+                self._us_m[r][k] = v
+                self._us_echo[r][k] = echo
+                self._us_t[r][k] = tf
+                out.append(SensorEvent(r, k, tf, vu, echo, true))
+        if out:
+            self._us_um = tuple(tuple(int(round(v * 1e6)) if e else 0
+                                      for v, e in zip(vs, es, strict=True))
+                                for vs, es in zip(self._us_m, self._us_echo, strict=True))
+            self._us_echo_t = (tuple(self._us_echo[0]), tuple(self._us_echo[1]))
+            self._us_t_t = (tuple(self._us_t[0]), tuple(self._us_t[1]))
+        return tuple(out)
+
+    # ---- outputs and truth ------------------------------------------------------------------
+    def holding(self) -> tuple[bool, bool]:
+        return self._holding(RING_A), self._holding(RING_B)
+
+    def outputs(self, events: tuple[SensorEvent, ...] | None = None,
+                new_violations: tuple[Violation, ...] = ()) -> PlantOutputs:
+        ev = self._last_events if events is None else events
+        pads = (Clamp.contact_mask(self._contacts(0)), Clamp.contact_mask(self._contacts(1)))
+        us_um = self._us_um
+        return PlantOutputs(
+            tick=self.tick, t_us=self.t_us, leg_pos_10um=self.legs.reported_10um,
+            leg_end_stop=self.legs.end_stop_mask, leg_drive_fault=self.legs.drive_fault_mask,
+            pad_contact=(pads[0], pads[1]),
+            closed_switch=(self.clamps[0].closed_switch, self.clamps[1].closed_switch),
+            open_switch=(self.clamps[0].open_switch, self.clamps[1].open_switch),
+            us_um=(us_um[0], us_um[1]),
+            us_echo=self._us_echo_t, us_time_us=self._us_t_t,
+            us_updated=(any(e.ring == 0 for e in ev), any(e.ring == 1 for e in ev)),
+            events=ev, new_violations=new_violations, fallen=self.fallen,
+        )
+
+    def tick_state(self) -> TickState:
+        hold = self.holding()
+        return TickState(
+            t_us=self.t_us, holding=hold, leg_lengths_m=self.legs.position_m,
+            leg_setpoints_m=self.legs.setpoint_m, legs_enabled=self._legs_enabled,
+            ring_gap_m=(self._gap(0), self._gap(1)),
+            centring_error_m=self.centring_errors(), fallen=self.fallen,
+            kinematics_error=self._kin_error,
+        )
+
+    def centring_errors(self) -> tuple[float, float]:
+        """True centring error of each ring (m), from the local models."""
+        a, b = self._rings
+        return (math.hypot(float(a.section[0]), float(a.section[1])),
+                math.hypot(float(b.section[0]), float(b.section[1])))
+
+    def truth(self) -> PlantTruth:
+        a, b = self._rings
+        return PlantTruth(
+            tick=self.tick, t_us=self.t_us, p=np.stack([a.p, b.p]), R=np.stack([a.R, b.R]),
+            holding=self.holding(),
+            clamp_fraction=(self.clamps[0].fraction, self.clamps[1].fraction),
+            leg_lengths_m=self.legs.position_m.copy(),
+            s_m=(a.tube.s0 + a.u, b.tube.s0 + b.u),
+            section_m=np.stack([a.section, b.section]), centring_error_m=self.centring_errors(),
+            gap_m=(self._gap(0), self._gap(1)), fallen=self.fallen,
+        )
+
+    def exact_section(self, r: int) -> tuple[FloatArray, float]:
+        """The structure's centre in ring ``r``'s plane from the exact centre line (not the
+        local model): ring coordinates ``(x, y)`` (m) and the centre-line parameter."""
+        g = self._rings[r]
+        local, s = self.structure.cross_section(g.p, g.R, g.tube.s0 + g.u)
+        return local[:2], float(s)
+
+    def pose(self, r: int) -> tuple[FloatArray, FloatArray]:
+        """World pose ``(p, R)`` of ring ``r`` (copies)."""
+        g = self._rings[r]
+        return g.p.copy(), g.R.copy()
+
+    def relative_pose(self) -> tuple[FloatArray, FloatArray]:
+        """The firmware's pose convention: B in A while A holds, else A in B."""
+        t = self.truth()
+        return t.b_in_a if t.holding[0] or not t.holding[1] else t.a_in_b
+
+    def set_ring_pose(self, r: int, p: ArrayLike, R: ArrayLike) -> None:
+        """Put ring ``r`` somewhere else (tests and fault injection; the legs are not changed,
+        so the poses need not agree with them)."""
+        g = self._rings[r]
+        p_arr, R_arr = np.array(p, dtype=np.float64), np.array(R, dtype=np.float64)
+        _, s = self.structure.cross_section(p_arr, R_arr, g.tube.s0 + g.u)
+        g.tube, g.u = self.structure.local_tube(float(s)), 0.0  # exact anchor after a jump
+        self._set_pose(r, p_arr, R_arr)
+        self._moved_by_hand = True
+        self._last_rel = None
+
+
+def u_vec(tube: LocalTube, u: float) -> FloatArray:
+    """``C(u) − c0`` of a local model."""
+    return tube.t0 * u + tube.k0 * (0.5 * u * u)

@@ -9,6 +9,7 @@ simulated time) and plots.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import logging
 import math
@@ -16,8 +17,7 @@ import os
 import subprocess
 import sys
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -25,12 +25,14 @@ import numpy as np
 
 from hil.hub import Hub, HubConfig
 from hil.oracles import Oracles
-from hil.plant.sensors import SensorConfig
-from hil.plant.structures import Bend, Helix, PalmTrunk, SBend, StraightTube, Structure, TiltedTube
-from hil.robot import DEFAULT_ROBOT, Robot
+from hil.plant_bus import PlantBus
+from hil.reference.ik import neutral_height_range
+from hil.robot import DEFAULT_ROBOT
 from hil.runner import LockStep, SocketcandClient
-from hil.sim_plant import SimPlant
-from host.telemetry import FaultReport, Heartbeat, TelemetryDecoder
+from hil.scenario import Scenario, ScenarioError, list_scenarios, load_scenario
+from host.params import PARAM_IDS
+from host.seriallink import SerialLink
+from host.telemetry import FaultReport, Heartbeat, ParamReply, TelemetryDecoder
 from protocol.db import database
 from protocol.e2e import E2ESender
 from protocol.enums import NodeState
@@ -38,61 +40,41 @@ from protocol.enums import NodeState
 log = logging.getLogger(__name__)
 ROOT = Path(__file__).resolve().parent.parent
 COMMANDS = {"climb": 1, "descend": 2, "stop": 3, "home": 4, "estop": 5, "resume": 6}
-
-
-@dataclass(frozen=True)
-class Command:
-    at_s: float
-    command: str
-    mm: int = 0
-    via: str = "can"
-
-
-@dataclass(frozen=True)
-class Expect:
-    reach_mm: float | None = None
-    home_error_max_mm: float | None = None
-    max_centring_error_mm: float | None = None
-    invariant_violations: int = 0
-
-
-@dataclass(frozen=True)
-class SimScenario:
-    name: str
-    structure: Structure
-    robot: Robot = DEFAULT_ROBOT
-    sensors: SensorConfig = field(default_factory=SensorConfig)
-    seed: int = 1
-    period_ms: int = 20
-    commands: tuple[Command, ...] = ()
-    expect: Expect = field(default_factory=Expect)
-    params: dict[str, int] = field(default_factory=dict)
-    max_time_s: float = 3600.0
-
-
-STRUCTURES: dict[str, Callable[[], Structure]] = {
-    "straight_tube": lambda: StraightTube(radius_m=0.15, length_m=6.0),
-    "tilted_tube": lambda: TiltedTube(),
-    "bend_30deg": lambda: Bend(),
-    "s_bend": lambda: SBend(),
-    "helix": lambda: Helix(),
-    "palm_trunk": lambda: PalmTrunk(),
-}
-
-
-def default_scenario(height_mm: int = 300, structure: str = "straight_tube") -> SimScenario:
-    """A built-in scenario: climb ``height_mm`` on ``structure``, then return home."""
-    return SimScenario(
-        name=f"{structure}_{height_mm}mm",
-        structure=STRUCTURES[structure](),
-        commands=(Command(0.1, "climb", height_mm), Command(0.0, "home")),  # in order
-        expect=Expect(reach_mm=height_mm * 0.95, home_error_max_mm=2.0, max_centring_error_mm=5.0),
-    )
+DEFAULT_SCENARIO = "palm_trunk"
 
 
 def firmware_path() -> Path:
     env = os.environ.get("RINGCLIMB_FW")
     return Path(env) if env else ROOT / "build" / "host" / "ringfw"
+
+
+def firmware_params(sc: Scenario) -> dict[str, int]:
+    """The node parameters a scenario sets (its [control], sensor half-angle, robot limits)."""
+    c = sc.control
+    out = {
+        "control_period_ms": int(c.period_ms),
+        "step_um": int(round(c.step_mm * 1000)),
+        "step_min_um": int(round(c.step_min_mm * 1000)),
+        "step_max_um": int(round(c.step_max_mm * 1000)),
+        "step_adaptive": int(c.adaptive),
+        "centring_beam": int(c.centring == "beam"),
+        "beam_half_angle_mdeg": int(round(sc.sensors.half_angle_deg * 1000)),
+        "leg_min_um": sc.robot.leg_min_um,
+        "leg_max_um": sc.robot.leg_max_um,
+        "joint_angle_max_mdeg": int(round(sc.robot.max_joint_angle_deg * 1000)),
+        "cond_max": int(round(sc.robot.cond_max)),
+        "sensor_min_um": sc.robot.sensor_min_um,
+        "sensor_max_um": sc.robot.sensor_max_um,
+        "leg_speed_um_s": int(sc.robot.leg_speed_um_s),
+    }
+    out |= {k: int(v) for k, v in c.firmware.items()}
+    geometry = ("ring_radius_um", "alpha_deg", "beta_deg", "sensor_radius_um",
+                "sensor_angles_deg", "ring_inner_radius_um")
+    for name in geometry:
+        if getattr(sc.robot, name) != getattr(DEFAULT_ROBOT, name):
+            raise ScenarioError(f"[robot] {name}: the firmware's geometry is fixed "
+                                "(only limits can be overridden)")
+    return out
 
 
 @dataclass
@@ -110,33 +92,33 @@ class Record:
 class SimResult:
     report: dict[str, Any]
     records: list[Record]
-    intervals: list[dict[str, Any]]
 
 
 class Simulation:
-    def __init__(
-        self, scenario: SimScenario, out: Path | None, realtime: bool = False, progress: bool = True
-    ) -> None:
+    """One scenario in the loop: hub, both firmware nodes, the plant, the oracles."""
+
+    def __init__(self, scenario: Scenario, out: Path | None, realtime: bool = False,
+                 progress: bool = True) -> None:
         self.sc = scenario
         self.out = out
         self.realtime = realtime
         self.progress = progress
+        self.reached_mm = 0.0
+        self.full_cycle_ascents_mm: list[float] = []
 
     def run(self) -> SimResult:
         fw = firmware_path()
         if not fw.exists():
             raise FileNotFoundError(f"{fw} not found: run `make firmware` first")
+        params = firmware_params(self.sc)
         t_wall0 = time.perf_counter()
         hub = Hub(HubConfig(host="127.0.0.1", port=0)).start()
         spec = f"socketcand:127.0.0.1:{hub.port}:vcan0"
         procs = []
         consoles: dict[int, str] = {}
         for n in (1, 2):
-            p = subprocess.Popen(
-                [str(fw), "--node", str(n), "--can", spec, "--console", "pty", "--clock", "sim"],
-                stdout=subprocess.PIPE,
-                text=True,
-            )
+            p = subprocess.Popen([str(fw), "--node", str(n), "--can", spec, "--console", "pty",
+                                  "--clock", "sim"], stdout=subprocess.PIPE, text=True)
             assert p.stdout is not None
             consoles[n] = p.stdout.readline().strip().split(": ", 1)[-1]
             procs.append(p)
@@ -144,7 +126,7 @@ class Simulation:
             for n, path in consoles.items():
                 print(f"node {n} console: {path}", flush=True)
         try:
-            return self._run(hub, consoles, t_wall0)
+            return self._run(hub, consoles, params, t_wall0)
         finally:
             for p in procs:
                 p.terminate()
@@ -155,7 +137,8 @@ class Simulation:
                     p.kill()
             hub.stop()
 
-    def _run(self, hub: Hub, consoles: dict[int, str], t_wall0: float) -> SimResult:
+    def _run(self, hub: Hub, consoles: dict[int, str], params: dict[str, int],
+             t_wall0: float) -> SimResult:
         sc = self.sc
         db = database()
         deadline = time.monotonic() + 10.0
@@ -168,12 +151,11 @@ class Simulation:
                     raise
                 time.sleep(0.05)
         time.sleep(0.3)  # both nodes connected
-        plant = SimPlant(sc.robot, sc.structure, sc.sensors, seed=sc.seed)
+        plant = sc.build_plant()
+        bus = PlantBus(plant)
         oracles = Oracles(sc.robot)
         decoder = TelemetryDecoder(db)
-        state: dict[str, Any] = {"node1": NodeState.BOOT, "faults": [], "intervals": []}
-        records: list[Record] = []
-        trace = self.out / "trace.log" if self.out else None
+        state: dict[str, Any] = {"node1": NodeState.BOOT, "faults": [], "param_errors": []}
 
         def on_frame(fid: int, data: bytes, t: float) -> None:
             for obj in decoder.decode(fid, data, t):
@@ -182,115 +164,165 @@ class Simulation:
                     state["node1"] = obj.state
                 elif isinstance(obj, FaultReport):
                     state["faults"].append({"t_s": t, "node": obj.node, "code": str(obj.code)})
-                elif type(obj).__name__ == "IkLegs":
-                    state["intervals"].append({"t_s": t, "interval": obj.interval})
+                elif isinstance(obj, ParamReply) and obj.status != 0:
+                    state["param_errors"].append(f"node {obj.node} param {obj.param_id}: "
+                                                 f"{obj.status!s}")
 
-        ls = LockStep(client, plant, sc.period_ms, trace, on_frame)
+        ls = LockStep(client, bus, sc.control.period_ms,
+                      self.out / "trace.log" if self.out else None, on_frame)
+        # the scenario's firmware parameters, to both nodes, before anything moves
+        req = db.get_message_by_name("ParamRequest")
+        for k, (name, value) in enumerate(params.items()):
+            for node in (1, 2):
+                ls.queue_host_frame(req.frame_id, req.encode({
+                    "Target": node, "Op": 1, "Seq": (2 * k + node) & 0xFF,
+                    "ParamId": PARAM_IDS[name], "Value": value}))
         sender = E2ESender(db)
-        queue = list(sc.commands)  # in order; each no earlier than its at_s
-        active: Command | None = None
+        serial_link: SerialLink | None = None
+        queue = list(sc.commands)
+        last_sent_t = 0.0
+        last_done_t = 0.0
+        active = False
         seq = 0
-        reached_mm = 0.0
+        records: list[Record] = []
         bar = None
         if self.progress and sys.stderr.isatty():
             from tqdm import tqdm
 
-            bar = tqdm(total=len(queue), desc=sc.name, unit="cmd", file=sys.stderr)
+            bar = tqdm(total=int(sc.timeout_s), desc=sc.name, unit="sim s", file=sys.stderr)
+        settled_states = (NodeState.IDLE, NodeState.BOOT, NodeState.STOPPED, NodeState.ESTOP,
+                          NodeState.FAULT)
         idle_since: float | None = None
         halted_since: float | None = None
-        start_poses = [plant.pose[0], plant.pose[1]]
-        while ls.time_s < sc.max_time_s:
-            t = ls.time_s
-            settled_states = (NodeState.IDLE, NodeState.BOOT, NodeState.STOPPED, NodeState.ESTOP,
-                              NodeState.FAULT)
-            busy = state["node1"] not in (NodeState.IDLE, NodeState.BOOT)
-            settled = state["node1"] in settled_states
-            if active is not None and settled and t - active.at_s > 0.5:
-                active = None
-            urgent = bool(queue) and queue[0].command in ("stop", "estop")
-            if queue and t >= queue[0].at_s and (urgent or (active is None and not busy)):
-                cmd = queue.pop(0)
-                if cmd.command == "climb":
-                    reached_mm = 0.0
-                seq = (seq + 1) & 0xFF
-                data = sender.protect(
-                    "HostCommand",
-                    {"Target": 1, "Command": COMMANDS[cmd.command], "Seq": seq, "Arg": cmd.mm},
-                )
-                ls.queue_host_frame(0x010, data)
-                active = Command(t, cmd.command, cmd.mm, cmd.via)
-                log.info("t=%.2f s: %s %s", t, cmd.command, cmd.mm or "")
-                if bar is not None:
+        a_was_open = False
+        cycles = 0
+        start = bus.start
+        cycle_s: list[float] = [start.s_m[0]]
+        try:
+            while ls.time_s < sc.timeout_s:
+                t = ls.time_s
+                settled = state["node1"] in settled_states
+                if active and settled and t - last_sent_t > 0.5:
+                    active = False
+                    last_done_t = t
+                if queue:
+                    cmd = queue[0]
+                    base = last_done_t if cmd.after == "previous_done" else 0.0
+                    urgent = cmd.command in ("stop", "estop")
+                    ready = t >= base + cmd.at_s and t > 0.2 and (urgent or not active)
+                    if ready and (urgent or cmd.after != "previous_done" or not active):
+                        queue.pop(0)
+                        target = cmd.node if cmd.node else (
+                            1 if cmd.command in ("climb", "descend", "home") else 15)
+                        if cmd.via == "console":
+                            if serial_link is None:
+                                serial_link = SerialLink({1: consoles[1]})
+                            serial_link.command(1, cmd.command.upper(), int(cmd.mm),
+                                                check=False)
+                        else:
+                            seq = (seq + 1) & 0xFF
+                            ls.queue_host_frame(0x010, sender.protect("HostCommand", {
+                                "Target": target, "Command": COMMANDS[cmd.command],
+                                "Seq": seq, "Arg": int(cmd.mm)}))
+                        log.info("t=%.2f s: %s %s via %s", t, cmd.command, cmd.mm or "",
+                                 cmd.via)
+                        active = True
+                        last_sent_t = t
+                ls.step()
+                if bar is not None and ls.tick % 50 == 0:
                     bar.update(1)
-            ls.step()
-            if self.realtime:
-                time.sleep(sc.period_ms / 1000.0)
-            if ls.tick % 10 == 0:
-                records.append(
-                    Record(
-                        t,
-                        [float(x) * 1e3 for x in plant.legs],
-                        [float(v) for v in plant.pose[0][0]],
-                        [float(v) for v in plant.pose[1][0]],
-                        [c.opening for c in plant.clamps],
-                        [plant.centring_error_m(0) * 1e3, plant.centring_error_m(1) * 1e3],
-                        state["node1"].name,
-                    )
-                )
-            reached_mm = max(reached_mm, min(plant.height_m(0), plant.height_m(1)) * 1e3)
-            halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
-            if plant.fallen:
-                break
-            if halted and (not queue or queue[0].command != "resume"):
-                # watch a little longer: the free ring must clamp, nothing may move or fall
-                halted_since = t if halted_since is None else halted_since
-                if t - halted_since > 1.0:
+                if self.realtime:
+                    time.sleep(sc.control.period_ms / 1000.0)
+                truth = plant.truth()
+                self.reached_mm = max(self.reached_mm, (truth.s_m[0] - start.s_m[0]) * 1e3)
+                a_open = truth.clamp_fraction[0] < 1.0
+                if a_was_open and not a_open:
+                    cycles += 1
+                    cycle_s.append(truth.s_m[0])
+                a_was_open = a_open
+                if ls.tick % 10 == 0:
+                    records.append(Record(
+                        t, [float(x) * 1e3 for x in truth.leg_lengths_m],
+                        [float(v) for v in truth.p[0]], [float(v) for v in truth.p[1]],
+                        [1.0 - f for f in truth.clamp_fraction],
+                        [e * 1e3 for e in truth.centring_error_m], state["node1"].name))
+                halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
+                if truth.fallen:
                     break
-            else:
-                halted_since = None
-            if not queue and active is None and settled:
-                idle_since = idle_since if idle_since is not None else t
-                if t - idle_since > 0.5:
-                    break
-            else:
-                idle_since = None
-        if bar is not None:
-            bar.close()
-        ls.close()
-        client.close()
+                if halted and (not queue or queue[0].command != "resume"):
+                    halted_since = t if halted_since is None else halted_since
+                    if t - halted_since > 1.0:
+                        break
+                else:
+                    halted_since = None
+                if not queue and not active and settled:
+                    idle_since = t if idle_since is None else idle_since
+                    if t - idle_since > 0.5:
+                        break
+                else:
+                    idle_since = None
+        finally:
+            if bar is not None:
+                bar.close()
+            if serial_link is not None:
+                serial_link.close()
+            ls.close()
+            client.close()
+        ascents = np.diff(cycle_s) * 1e3
+        self.full_cycle_ascents_mm = [float(a) for a in ascents[1:-1]]
+        return self._report(ls, plant, bus, oracles, state, records, cycles, start, t_wall0)
+
+    def _report(self, ls: LockStep, plant: Any, bus: PlantBus, oracles: Oracles,
+                state: dict[str, Any], records: list[Record], cycles: int, start: Any,
+                t_wall0: float) -> SimResult:
+        sc = self.sc
         wall = time.perf_counter() - t_wall0
-        home_err = (
-            float(max(np.linalg.norm(plant.pose[i][0] - start_poses[i][0]) for i in (0, 1))) * 1e3
-        )
-        max_err = max((max(r.err_mm) for r in records), default=0.0)
+        truth = plant.truth()
+        mon = plant.monitor
+        reached_mm = self.reached_mm
+        home_err = float(np.linalg.norm(truth.p[0] - start.p[0])) * 1e3
+        max_err = max(mon.max_centring_error_m) * 1e3
+        viol = mon.as_list()
+        falls = len(mon.of_kind("fall"))
+        collisions = len(mon.of_kind("ring_contact"))
+        lo, hi = neutral_height_range(sc.robot)
+        full = self.full_cycle_ascents_mm
+        ascent_share = float(np.mean(full)) / ((hi - lo) * 1e3) if full else None
         ex = sc.expect
-        viol = [{"t_s": v.t_s, "what": v.what} for v in plant.violations]
-        checks = {
+        checks: dict[str, bool] = {
             "invariants": len(viol) <= ex.invariant_violations,
-            "no_fall": not plant.fallen,
-            "oracles": not oracles.stats.failures,
+            "falls": falls <= ex.falls,
+            "collisions": collisions <= ex.collisions,
+            "ik": oracles.stats.ik_max_err_um <= ex.ik_max_err_um and oracles.stats.ik_checked > 0,
+            "centring_oracle": oracles.stats.fit_max_err_um <= ex.fit_max_err_um,
             "no_fault": state["node1"] != NodeState.FAULT,
+            "params_accepted": not state["param_errors"],
         }
         if ex.reach_mm is not None:
-            checks["reach"] = reached_mm >= ex.reach_mm
+            checks["reach"] = reached_mm >= ex.reach_mm - ex.reach_tolerance_mm
         if ex.home_error_max_mm is not None:
             checks["home"] = home_err <= ex.home_error_max_mm
         if ex.max_centring_error_mm is not None:
             checks["centring"] = max_err <= ex.max_centring_error_mm
-        climb_mm = max((c.mm for c in sc.commands if c.command == "climb"), default=0)
+        if ex.min_ascent_share is not None:
+            share_ok = ascent_share is not None and ascent_share >= ex.min_ascent_share
+            checks["ascent_share"] = share_ok
+        if ex.max_sim_time_s is not None:
+            checks["sim_time"] = ls.time_s <= ex.max_sim_time_s
         report = {
             "scenario": sc.name,
             "seed": sc.seed,
             "result": "pass" if all(checks.values()) else "fail",
             "checks": checks,
-            "target_height_mm": climb_mm,
+            "target_height_mm": sc.target_height_mm,
             "reached_height_mm": round(reached_mm, 3),
             "returned_home_error_mm": round(home_err, 3),
             "sim_time_s": round(ls.time_s, 3),
             "wall_time_s": round(wall, 3),
             "realtime_factor": round(ls.time_s / wall, 2) if wall > 0 else math.inf,
             "intervals": oracles.stats.ik_checked,
-            "cycles": None,
+            "cycles": cycles,
+            "ascent_share_of_bound": None if ascent_share is None else round(ascent_share, 4),
             "max_centring_error_mm": round(max_err, 3),
             "ik_max_err_um": oracles.stats.ik_max_err_um,
             "fit_max_err_um": oracles.stats.fit_max_err_um,
@@ -298,15 +330,16 @@ class Simulation:
             "fit_checked": oracles.stats.fit_checked,
             "oracle_failures": oracles.stats.failures[:20],
             "invariant_violations": viol[:50],
-            "falls": int(plant.fallen),
-            "collisions": sum(1 for v in viol if "touches" in v["what"]),
-            "min_gap_mm": round(plant.min_gap_m * 1e3, 3),
+            "falls": falls,
+            "collisions": collisions,
+            "min_gap_mm": round(min(mon.min_gap_m) * 1e3, 3),
             "faults": state["faults"],
+            "param_errors": state["param_errors"],
             "rejected_plant_inputs": ls.rejected_inputs,
             "final_state": state["node1"].name,
-            "final_clamps_open": [c.opening for c in plant.clamps],
+            "final_clamps_open": [round(1.0 - f, 3) for f in truth.clamp_fraction],
         }
-        return SimResult(report, records, state["intervals"])
+        return SimResult(report, records)
 
 
 def write_outputs(result: SimResult, out: Path) -> None:
@@ -394,9 +427,19 @@ def summary(report: dict[str, Any]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    sc = default_scenario(args.height, args.structure)
-    if args.seed is not None:
-        sc = SimScenario(**{**sc.__dict__, "seed": args.seed})
+    try:
+        sc = load_scenario(args.scenario or DEFAULT_SCENARIO)
+        if args.height is not None:
+            # a quick run: the per-cycle ascent needs full cycles, so it is not judged
+            sc = sc.shortened(args.height)
+            sc = dataclasses.replace(sc, expect=dataclasses.replace(sc.expect,
+                                                                    min_ascent_share=None))
+        if args.seed is not None:
+            sc = sc.with_seed(args.seed)
+        firmware_params(sc)
+    except ScenarioError as exc:
+        print(f"ringclimb sim: {exc}", file=sys.stderr)
+        return 2
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     try:
@@ -411,24 +454,15 @@ def run(args: argparse.Namespace) -> int:
 
 
 def register(sub: Any) -> None:
-    p = sub.add_parser(
-        "sim",
-        help="run a climb in the loop (plant + firmware nodes)",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument(
-        "--structure",
-        choices=sorted(STRUCTURES),
-        default="straight_tube",
-        help="built-in structure to climb (default straight_tube)",
-    )
+    p = sub.add_parser("sim", help="run a scenario in the loop (plant + firmware nodes)",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("scenario", nargs="?", default=None,
+                   help=f"scenario file or name (default {DEFAULT_SCENARIO}; "
+                   f"shipped: {', '.join(list_scenarios())})")
     p.add_argument("--out", default="build/sim", help="output folder (default build/sim)")
-    p.add_argument("--seed", type=int, default=None)
-    p.add_argument("--height", type=int, default=300, help="climb height in mm")
-    p.add_argument(
-        "--realtime",
-        action="store_true",
-        help="run at wall-clock speed and print the consoles' pty paths",
-    )
+    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    p.add_argument("--height", type=float, default=None,
+                   help="cap every climb/descend at this many mm (quick runs)")
+    p.add_argument("--realtime", action="store_true",
+                   help="run at wall-clock speed and print the consoles' pty paths")
     p.set_defaults(func=run)

@@ -12,14 +12,27 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from hil.core import ROOT
+from hil.scenario import list_scenarios
 
 
 def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
     out = tmp_path / "sim"
     env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
     proc = subprocess.run(
-        [sys.executable, "-m", "host.cli", "sim", "--height", "200", "--out", str(out)],
+        [
+            sys.executable,
+            "-m",
+            "host.cli",
+            "sim",
+            "straight_tube",
+            "--height",
+            "200",
+            "--out",
+            str(out),
+        ],
         capture_output=True,
         text=True,
         timeout=300,
@@ -61,27 +74,65 @@ def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
     assert dec.returncode == 0 and "SimTick(" in dec.stdout and "IkLegs_N1(" in dec.stdout
 
 
-def _run(ringfw: Path, monkeypatch: object, *commands: object) -> dict:
-    from hil.plant.structures import StraightTube
-    from hil.sim import Command, Expect, SimScenario, Simulation
+def _run(ringfw: Path, monkeypatch: pytest.MonkeyPatch, *commands: tuple) -> dict:
+    import dataclasses
 
-    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))  # type: ignore[attr-defined]
-    sc = SimScenario(name="interrupted", structure=StraightTube(radius_m=0.15, length_m=6.0),
-                     commands=tuple(Command(*c) for c in commands),  # type: ignore[misc]
-                     expect=Expect())
+    from hil.scenario import Command, load_scenario
+    from hil.sim import Simulation
+
+    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
+    sc = load_scenario("straight_tube")
+    sc = dataclasses.replace(
+        sc, commands=tuple(Command(command=c, mm=mm, at_s=at) for at, c, mm in commands)
+    )
     return Simulation(sc, None, progress=False).run().report
 
 
-def test_stop_mid_phase_finishes_the_interval_and_clamps(ringfw: Path, monkeypatch) -> None:
-    r = _run(ringfw, monkeypatch, (0.1, "climb", 500), (6.0, "stop"))
+def test_stop_mid_phase_finishes_the_interval_and_clamps(
+    ringfw: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    r = _run(ringfw, monkeypatch, (0.5, "climb", 500.0), (6.0, "stop", 0.0))
     assert r["final_state"] == "STOPPED", r
     assert r["invariant_violations"] == [] and r["falls"] == 0
-    assert r["reached_height_mm"] > 50.0 or r["intervals"] >= 2
+    assert r["final_clamps_open"] == [0.0, 0.0]  # both rings clamped
+    assert r["intervals"] >= 2 and r["sim_time_s"] < 30
 
 
-def test_estop_mid_motion_freezes_legs_and_clamps(ringfw: Path, monkeypatch) -> None:
-    r = _run(ringfw, monkeypatch, (0.1, "climb", 500), (6.5, "estop"))
+def test_estop_mid_motion_freezes_legs_and_clamps(
+    ringfw: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    r = _run(ringfw, monkeypatch, (0.5, "climb", 500.0), (6.5, "estop", 0.0))
     assert r["final_state"] == "ESTOP", r
     assert r["invariant_violations"] == [] and r["falls"] == 0
     assert r["final_clamps_open"] == [0.0, 0.0]  # the free ring clamped
     assert r["sim_time_s"] < 10
+
+
+@pytest.mark.parametrize("scenario", list_scenarios())
+def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
+    tmp_path: Path, ringfw: Path, scenario: str
+) -> None:
+    """Each scenario, climbs capped at 150 mm (the full heights run in `make demo`/bench)."""
+    env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "host.cli",
+            "sim",
+            scenario,
+            "--height",
+            "150",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=ROOT,
+        env=env,
+    )
+    r = json.loads((tmp_path / "report.json").read_text())
+    assert proc.returncode == 0 and r["result"] == "pass", r["checks"]
+    assert r["invariant_violations"] == [] and r["falls"] == 0 and r["collisions"] == 0
+    assert r["ik_max_err_um"] <= 1.0 and r["fit_max_err_um"] <= 1.0

@@ -1,0 +1,64 @@
+"""The plant on the bus: :class:`hil.plant.Plant` behind the lock-step runner's ``PlantIO``.
+
+``inputs()`` encodes the plant's latest outputs as the sim I/O frames the nodes read (measured
+legs, clamp inputs, ultrasonic readings); ``apply()`` takes the nodes' decoded outputs (leg
+setpoints and enable, clamp drives); ``advance(dt)`` steps the plant with them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hil.plant import Plant
+from protocol.db import database
+
+
+class PlantBus:
+    def __init__(self, plant: Plant) -> None:
+        self.plant = plant
+        self.db = database()
+        self._msgs = {m.name: m for m in self.db.messages}
+        self.setpoints_10um: list[int | None] = [None] * 6
+        self.legs_enabled = False
+        self.release = [False, False]
+        self.out = plant.outputs()
+        self.start = plant.truth()
+
+    def inputs(self) -> list[tuple[int, bytes]]:
+        o = self.out
+        frames: list[tuple[int, bytes]] = []
+        tick_low = o.tick & 0xFF
+        for name, first, shift in (("SimLegPos123_N1", 0, 0), ("SimLegPos456_N1", 3, 3)):
+            m = self._msgs[name]
+            sig = {f"Leg{first + i + 1}Pos_10um": int(o.leg_pos_10um[first + i]) for i in range(3)}
+            sig |= {"TickLow": tick_low, "EndStop": (o.leg_end_stop >> shift) & 7,
+                    "DriveFault": (o.leg_drive_fault >> shift) & 7}
+            frames.append((m.frame_id, m.encode(sig)))
+        for r, node in ((0, 1), (1, 2)):
+            m = self._msgs[f"SimClampIn_N{node}"]
+            frames.append((m.frame_id, m.encode({
+                "PadContact": o.pad_contact[r], "ClosedSw": int(o.closed_switch[r]),
+                "OpenSw": int(o.open_switch[r]), "TickLow": tick_low})))
+            m = self._msgs[f"SimUltrasonic_N{node}"]
+            us, echo = o.us_um[r], o.us_echo[r]
+            frames.append((m.frame_id, m.encode({
+                "Us1_um": int(us[0]) if echo[0] else 0, "Us2_um": int(us[1]) if echo[1] else 0,
+                "Us3_um": int(us[2]) if echo[2] else 0,
+                "Echo1": int(echo[0]), "Echo2": int(echo[1]), "Echo3": int(echo[2])})))
+        return frames
+
+    def apply(self, name: str, signals: dict[str, int]) -> None:
+        if name.startswith("SimLegSet"):
+            first = 0 if "123" in name else 3
+            for i in range(3):
+                self.setpoints_10um[first + i] = int(signals[f"Leg{first + i + 1}Set_10um"])
+            self.legs_enabled = bool(signals["Enable"])
+        elif name.startswith("SimClampOut"):
+            self.release[0 if name.endswith("N1") else 1] = bool(signals["Release"])
+
+    def advance(self, dt_s: float) -> None:
+        sp = None
+        if all(v is not None for v in self.setpoints_10um):
+            sp = np.array(self.setpoints_10um, dtype=np.float64) * 1e-5
+        self.out = self.plant.step(dt_s, sp, (self.release[0], self.release[1]),
+                                   self.legs_enabled)

@@ -18,8 +18,9 @@ from hil.core import ROOT
 from hil.scenario import list_scenarios
 
 
-def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
-    out = tmp_path / "sim"
+def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int) -> dict:
+    """Run `ringclimb sim SCENARIO --height H --out OUT`; return its report (exit code checked
+    against the report's verdict)."""
     env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
     proc = subprocess.run(
         [
@@ -27,9 +28,9 @@ def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
             "-m",
             "host.cli",
             "sim",
-            "straight_tube",
+            scenario,
             "--height",
-            "200",
+            str(height_mm),
             "--out",
             str(out),
         ],
@@ -39,9 +40,15 @@ def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
         cwd=ROOT,
         env=env,
     )
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "result                  pass" in proc.stdout
-    r = json.loads((out / "report.json").read_text())
+    report = json.loads((out / "report.json").read_text())
+    assert proc.returncode == (0 if report["result"] == "pass" else 1), proc.stderr
+    return report
+
+
+def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
+    out = tmp_path / "sim"
+    r = sim_cli(ringfw, out, "straight_tube", 200)
+    assert r["result"] == "pass", r["checks"]
     assert r["invariant_violations"] == [], r["invariant_violations"]
     assert r["falls"] == 0 and r["collisions"] == 0
     assert r["ik_checked"] >= 10 and r["fit_checked"] >= 50
@@ -113,26 +120,7 @@ def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
     tmp_path: Path, ringfw: Path, scenario: str
 ) -> None:
     """Each scenario, climbs capped at 150 mm (the full heights run in `make demo`/bench)."""
-    env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
-    proc = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "host.cli",
-            "sim",
-            scenario,
-            "--height",
-            "150",
-            "--out",
-            str(tmp_path),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        cwd=ROOT,
-        env=env,
-    )
-    r = json.loads((tmp_path / "report.json").read_text())
-    assert proc.returncode == 0 and r["result"] == "pass", r["checks"]
+    r = sim_cli(ringfw, tmp_path, scenario, 150)
+    assert r["result"] == "pass", r["checks"]
     assert r["invariant_violations"] == [] and r["falls"] == 0 and r["collisions"] == 0
     assert r["ik_max_err_um"] <= 1.0 and r["fit_max_err_um"] <= 1.0

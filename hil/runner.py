@@ -34,12 +34,15 @@ SIM_TICK = 0x7E0
 STEP_DONE = {0x7E1: 1, 0x7E2: 2}
 
 
-def node_of(frame_id: int) -> int:
-    """The sending node of a node message (odd ids node 1, even node 2, by the DBC's plan);
-    0 for plant and host frames."""
-    if frame_id in (0x010, 0x060) or 0x720 <= frame_id <= 0x7E0:
-        return 0
-    return 1 if frame_id & 1 else 2
+def senders_by_id() -> dict[int, int]:
+    """Frame id -> sending node (1 or 2) from the DBC's transmitters; plant and host frames are
+    absent."""
+    out = {}
+    for m in database().messages:
+        for sender in m.senders:
+            if sender in ("Node1", "Node2"):
+                out[m.frame_id] = int(sender[-1])
+    return out
 
 
 class SocketcandClient:
@@ -135,6 +138,7 @@ class LockStep:
         self.on_frame = on_frame
         self._trace = trace_path.open("w") if trace_path else None
         self._names = {m.frame_id: m for m in self.db.messages}
+        self._sender = senders_by_id()
         self.host_tx = E2ESender(self.db)
         self._host_queue: list[tuple[int, bytes]] = []
 
@@ -176,7 +180,7 @@ class LockStep:
                 done.add(STEP_DONE[fid])
                 per_node[STEP_DONE[fid]].append((fid, data))
                 continue
-            n = node_of(fid)
+            n = self._sender.get(fid, 0)
             if n in per_node:
                 per_node[n].append((fid, data))
         frames = per_node[1] + per_node[2]

@@ -124,3 +124,12 @@ def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
     assert r["result"] == "pass", r["checks"]
     assert r["invariant_violations"] == [] and r["falls"] == 0 and r["collisions"] == 0
     assert r["ik_max_err_um"] <= 1.0 and r["fit_max_err_um"] <= 1.0
+
+
+def test_same_scenario_and_seed_give_a_byte_identical_trace(tmp_path: Path, ringfw: Path) -> None:
+    traces = []
+    for k in range(2):
+        sim_cli(ringfw, tmp_path / f"run{k}", "straight_tube", 60)
+        traces.append((tmp_path / f"run{k}" / "trace.log").read_bytes())
+    assert len(traces[0]) > 10_000
+    assert traces[0] == traces[1]

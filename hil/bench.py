@@ -16,6 +16,7 @@ BENCHES = {
     "accuracy": "hil.bench_accuracy",
     "bus": "hil.bench_bus",
     "target": "hil.bench_target",
+    "climb": "hil.bench_climb",
 }
 
 

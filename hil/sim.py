@@ -268,8 +268,10 @@ class Simulation:
                 serial_link.close()
             ls.close()
             client.close()
-        ascents = np.diff(cycle_s) * 1e3
-        self.full_cycle_ascents_mm = [float(a) for a in ascents[1:-1]]
+        # climbing cycles only (homing and descents move down), and only full ones: not the
+        # first (it starts from the placement height) nor the last (it stops at the target)
+        climbing = [float(a) for a in np.diff(cycle_s) * 1e3 if a > 0]
+        self.full_cycle_ascents_mm = climbing[1:-1]
         return self._report(ls, plant, bus, oracles, state, records, cycles, start, t_wall0)
 
     def _report(self, ls: LockStep, plant: Any, bus: PlantBus, oracles: Oracles,

@@ -1080,11 +1080,19 @@ def symbol_report(
     return SymbolReport(errors, core_ext, linked)
 
 
+_VFP_MNEMONIC = re.compile(r"v[a-z0-9]+(\.[a-z0-9]+)* *")
+
+
 def vfp_instructions(image: Path) -> list[str]:
-    """Floating-point instructions in an image's disassembly (Thumb mnemonics starting with v)."""
+    """Floating-point instructions in an image's disassembly (Thumb mnemonics starting with v).
+
+    An instruction line is ``addr:<TAB>mnemonic<TAB>operands``; a table in flash prints as
+    ``addr:<TAB>ascii-dump`` with no operand field and is not an instruction, whatever it spells
+    (the same rule as check_symbols.sh)."""
     tools = Tools.find().require()
     out = subprocess.run(
         [str(tools.objdump), "-d", "--no-show-raw-insn", str(image)], capture_output=True,
         text=True, env=clean_env(), check=True,
     ).stdout
-    return [ln for ln in out.splitlines() if len(f := ln.split("\t")) >= 2 and f[1].startswith("v")]
+    return [ln for ln in out.splitlines()
+            if len(f := ln.split("\t")) >= 3 and _VFP_MNEMONIC.fullmatch(f[1])]

@@ -81,8 +81,11 @@ for img in $images; do
         bad "$img links symbols from outside the firmware and the allowed libgcc helpers: $(tr '\n' ' ' < "$tmp/foreign_bad")"
     fi
     cat "$tmp/foreign" >> "$tmp/libgcc_used"
-    # 5. no VFP instruction: every Thumb mnemonic starting with 'v' is a floating-point one
-    if $OBJDUMP -d --no-show-raw-insn "$img" | awk -F'\t' 'NF>=2 && $2 ~ /^v/ {print}' > "$tmp/vfp" \
+    # 5. no VFP instruction: every Thumb mnemonic starting with 'v' is a floating-point one.
+    #    An instruction line is "addr:<TAB>mnemonic<TAB>operands"; tables in flash print as
+    #    "addr:<TAB>ascii-dump" (no operand field), which must not count however it spells.
+    if $OBJDUMP -d --no-show-raw-insn "$img" \
+        | awk -F'\t' 'NF>=3 && $2 ~ /^v[a-z0-9]+(\.[a-z0-9]+)*[ ]*$/ {print}' > "$tmp/vfp" \
         && [ -s "$tmp/vfp" ]; then
         bad "$img contains floating point instructions: $(head -n 3 "$tmp/vfp" | tr '\n' ' ')"
     fi

@@ -272,9 +272,9 @@ class Simulation:
         # first (it starts from the placement height) nor the last (it stops at the target)
         climbing = [float(a) for a in np.diff(cycle_s) * 1e3 if a > 0]
         self.full_cycle_ascents_mm = climbing[1:-1]
-        return self._report(ls, plant, bus, oracles, state, records, cycles, start, t_wall0)
+        return self._report(ls, plant, oracles, state, records, cycles, start, t_wall0)
 
-    def _report(self, ls: LockStep, plant: Any, bus: PlantBus, oracles: Oracles,
+    def _report(self, ls: LockStep, plant: Any, oracles: Oracles,
                 state: dict[str, Any], records: list[Record], cycles: int, start: Any,
                 t_wall0: float) -> SimResult:
         sc = self.sc

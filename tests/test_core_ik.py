@@ -137,9 +137,7 @@ def test_stroke_limits_exact_at_the_boundary(core: Core, robot: Robot) -> None:
         ref = contour_check(robot, p * UM, r / Q30)
         lens = ref.lengths_m / UM
         inside = np.all((lens >= robot.leg_min_um) & (lens <= robot.leg_max_um), axis=1)
-        assert np.all((got == RC_OK) == inside) or np.all((got != RC_OK) | inside), (
-            "firmware accepted a leg outside the stroke"
-        )
+        assert not np.any((got == RC_OK) & ~inside), "firmware accepted a leg outside the stroke"
         assert np.any(got == RC_OK) and np.any(got == code)
 
 

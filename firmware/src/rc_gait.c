@@ -450,8 +450,7 @@ static void rc_gait_start_phase(rc_gait_t *g, rc_ring_t free, uint32_t now_ms)
     rc_gait_enter(g, RC_GS_RELEASE, now_ms);
 }
 
-static void rc_gait_begin_job(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
-                              rc_gait_out_t *out)
+static void rc_gait_begin_job(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in)
 {
     const rc_params_t *p = cfg->params;
     g->job = in->command;
@@ -472,7 +471,6 @@ static void rc_gait_begin_job(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_g
     g->target_um = in->command_mm * 1000;
     g->progress_um[0] = 0;
     g->progress_um[1] = 0;
-    (void)out;
     rc_gait_start_phase(g, rc_gait_leading(g), in->now_ms);
 }
 
@@ -579,7 +577,7 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
             /* an emergency stop froze the legs mid-interval: the pose is not known */
             rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
         } else {
-            rc_gait_begin_job(g, cfg, in, out);
+            rc_gait_begin_job(g, cfg, in);
             if (g->job == RC_CMD_NONE) {
                 rc_gait_enter(g, RC_GS_IDLE, now);
             }
@@ -636,8 +634,6 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
             g->phase_intervals++;
             rc_gait_enter(g, RC_GS_MOVE, now);
             if (phase_over) {
-                g->home_substeps_left = g->job == RC_CMD_HOME ? g->home_substeps_left : 0u;
-                g->t_state_ms = now;
                 g->settle_until_ms = UINT32_MAX; /* marker: the phase ends after this move */
             }
         } else if (phase_over) {

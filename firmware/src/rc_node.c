@@ -8,7 +8,6 @@
 
 /* Node-specific messages are laid out identically for both nodes; node 2's identifiers and
  * E2E data ids are node 1's plus one.  The generated node-1 pack/unpack serve both. */
-#define RC_NODE_ID(base_n1, node) ((uint32_t)(base_n1) + (uint32_t)(node) - 1u)
 _Static_assert(RINGCLIMB_HEARTBEAT_N2_FRAME_ID == RINGCLIMB_HEARTBEAT_N1_FRAME_ID + 1u, "ids");
 _Static_assert(RINGCLIMB_COMMAND_ACK_N2_FRAME_ID == RINGCLIMB_COMMAND_ACK_N1_FRAME_ID + 1u, "ids");
 _Static_assert(RINGCLIMB_COMMAND_ACK_N2_E2E_DATA_ID == RINGCLIMB_COMMAND_ACK_N1_E2E_DATA_ID + 1u,
@@ -25,7 +24,7 @@ _Static_assert(RINGCLIMB_SIM_CLAMP_IN_N2_FRAME_ID == RINGCLIMB_SIM_CLAMP_IN_N1_F
 #define RC_TARGET_ALL 15u
 #define RC_E2E_MAX_DELTA 2u
 
-static void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int len)
+void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int len)
 {
     if (len < 0) {
         node->tx_errors++;
@@ -41,7 +40,7 @@ static void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int 
     }
 }
 
-static void rc_node_reject(rc_node_t *node, uint32_t can_id, rc_reject_t why)
+void rc_node_reject(rc_node_t *node, uint32_t can_id, rc_reject_t why)
 {
     node->rx_rejected++;
     node->last_reject = why;

@@ -140,6 +140,16 @@ int rc_node_load_params(rc_node_t *node, const rc_params_t *params);
 
 void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len);
 
+/* Node-specific messages are laid out identically for both nodes; node 2's identifiers and E2E
+ * data ids are node 1's plus one. */
+#define RC_NODE_ID(base_n1, node) ((uint32_t)(base_n1) + (uint32_t)(node) - 1u)
+
+/* Send one frame through the HAL (len < 0: a packing error), counting sent and failed frames. */
+void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int len);
+
+/* Count a rejected received frame and record why; nothing else changes. */
+void rc_node_reject(rc_node_t *node, uint32_t can_id, rc_reject_t why);
+
 /* Wall-clock mode: advance to now_ms and do what is due. */
 void rc_node_step(rc_node_t *node, uint32_t now_ms);
 

@@ -7,34 +7,9 @@
 #include "ringclimb.h"
 #include "ringclimb_e2e_ids.h"
 
-#define RC_ID(base_n1, node) ((uint32_t)(base_n1) + (uint32_t)(node) - 1u)
 #define RC_CLAMP_STATE_PERIOD_MS 50u
 #define RC_PROGRESS_PERIOD_MS 500u
 #define RC_CENTRING_TX_TICKS 3u /* node 2 reports a centring set every 3 periods (60 ms) */
-#define RC_ALL_PADS 7u
-
-static void rc_ring_send(rc_node_t *node, uint32_t id, const uint8_t *buf, int len)
-{
-    if (len < 0) {
-        node->tx_errors++;
-        return;
-    }
-    if (node->hal == NULL || node->hal->can_send == NULL) {
-        return;
-    }
-    if (node->hal->can_send(node->hal->ctx, id, buf, (uint8_t)len) == 0) {
-        node->tx_frames++;
-    } else {
-        node->tx_errors++;
-    }
-}
-
-static void rc_ring_reject(rc_node_t *node, uint32_t can_id, rc_reject_t why)
-{
-    node->rx_rejected++;
-    node->last_reject = why;
-    node->last_reject_id = can_id;
-}
 
 static rc_reject_t rc_e2e_reason(int rc)
 {
@@ -122,7 +97,7 @@ static void rc_ring_rx_ultrasonic(rc_node_t *node, uint32_t id, const uint8_t *d
 {
     struct ringclimb_sim_ultrasonic_n1_t m;
     if (len != RINGCLIMB_SIM_ULTRASONIC_N1_LENGTH) {
-        rc_ring_reject(node, id, RC_REJ_LENGTH);
+        rc_node_reject(node, id, RC_REJ_LENGTH);
         return;
     }
     (void)ringclimb_sim_ultrasonic_n1_unpack(&m, data, len);
@@ -140,7 +115,7 @@ static void rc_ring_rx_legs(rc_node_t *node, uint32_t id, const uint8_t *data, u
 {
     struct ringclimb_sim_leg_pos123_n1_t m;
     if (len != RINGCLIMB_SIM_LEG_POS123_N1_LENGTH) {
-        rc_ring_reject(node, id, RC_REJ_LENGTH);
+        rc_node_reject(node, id, RC_REJ_LENGTH);
         return;
     }
     (void)ringclimb_sim_leg_pos123_n1_unpack(&m, data, len);
@@ -159,13 +134,13 @@ static void rc_ring_rx_clamp_state(rc_node_t *node, uint32_t id, const uint8_t *
     int rc = rc_e2e_rx_check(&io->rx_peer_clamp, data_id, data, len,
                              (uint8_t)RINGCLIMB_CLAMP_STATE_N1_LENGTH);
     if (rc != RC_E2E_OK) {
-        rc_ring_reject(node, id, rc_e2e_reason(rc));
+        rc_node_reject(node, id, rc_e2e_reason(rc));
         return;
     }
     struct ringclimb_clamp_state_n1_t m;
     (void)ringclimb_clamp_state_n1_unpack(&m, data, len);
     if (!ringclimb_clamp_state_n1_state_is_in_range(m.state)) {
-        rc_ring_reject(node, id, RC_REJ_RANGE);
+        rc_node_reject(node, id, RC_REJ_RANGE);
         return;
     }
     if (!io->rx_peer_clamp.fresh) {
@@ -182,13 +157,13 @@ static void rc_ring_rx_request(rc_node_t *node, uint32_t id, const uint8_t *data
     int rc = rc_e2e_rx_check(&io->rx_request, RINGCLIMB_CLAMP_REQUEST_N1_E2E_DATA_ID, data, len,
                              (uint8_t)RINGCLIMB_CLAMP_REQUEST_N1_LENGTH);
     if (rc != RC_E2E_OK) {
-        rc_ring_reject(node, id, rc_e2e_reason(rc));
+        rc_node_reject(node, id, rc_e2e_reason(rc));
         return;
     }
     struct ringclimb_clamp_request_n1_t m;
     (void)ringclimb_clamp_request_n1_unpack(&m, data, len);
     if (!ringclimb_clamp_request_n1_request_is_in_range(m.request)) {
-        rc_ring_reject(node, id, RC_REJ_RANGE);
+        rc_node_reject(node, id, RC_REJ_RANGE);
         return;
     }
     if (!io->rx_request.fresh) {
@@ -203,13 +178,13 @@ static void rc_ring_rx_centring_b(rc_node_t *node, uint32_t id, const uint8_t *d
 {
     struct ringclimb_centring_n1_t m;
     if (len != RINGCLIMB_CENTRING_N2_LENGTH) {
-        rc_ring_reject(node, id, RC_REJ_LENGTH);
+        rc_node_reject(node, id, RC_REJ_LENGTH);
         return;
     }
     (void)ringclimb_centring_n1_unpack(&m, data, len);
     rc_ring_io_t *io = &node->io;
     if (m.index > 5u) {
-        rc_ring_reject(node, id, RC_REJ_RANGE);
+        rc_node_reject(node, id, RC_REJ_RANGE);
         return;
     }
     if (io->b_set_mask != 0u && m.interval != io->b_set_interval) {
@@ -239,15 +214,15 @@ bool rc_ring_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t l
 {
     uint8_t n = node->id;
     uint8_t peer = n == 1u ? 2u : 1u;
-    if (can_id == RC_ID(RINGCLIMB_SIM_ULTRASONIC_N1_FRAME_ID, n)) {
+    if (can_id == RC_NODE_ID(RINGCLIMB_SIM_ULTRASONIC_N1_FRAME_ID, n)) {
         rc_ring_rx_ultrasonic(node, can_id, data, len);
     } else if (n == 1u && can_id == RINGCLIMB_SIM_LEG_POS123_N1_FRAME_ID) {
         rc_ring_rx_legs(node, can_id, data, len, 0);
     } else if (n == 1u && can_id == RINGCLIMB_SIM_LEG_POS456_N1_FRAME_ID) {
         rc_ring_rx_legs(node, can_id, data, len, 3);
-    } else if (can_id == RC_ID(RINGCLIMB_CLAMP_STATE_N1_FRAME_ID, peer)) {
+    } else if (can_id == RC_NODE_ID(RINGCLIMB_CLAMP_STATE_N1_FRAME_ID, peer)) {
         rc_ring_rx_clamp_state(node, can_id, data, len,
-                               (uint8_t)RC_ID(RINGCLIMB_CLAMP_STATE_N1_E2E_DATA_ID, peer));
+                               (uint8_t)RC_NODE_ID(RINGCLIMB_CLAMP_STATE_N1_E2E_DATA_ID, peer));
     } else if (n == 2u && can_id == RINGCLIMB_CLAMP_REQUEST_N1_FRAME_ID) {
         rc_ring_rx_request(node, can_id, data, len);
     } else if (n == 1u && can_id == RINGCLIMB_CENTRING_N2_FRAME_ID) {
@@ -266,11 +241,11 @@ static void rc_ring_send_clamp_out(rc_node_t *node)
     uint8_t buf[8];
     m.release = node->io.release ? 1u : 0u;
     int len = ringclimb_sim_clamp_out_n1_pack(buf, &m, sizeof buf);
-    uint8_t did = (uint8_t)RC_ID(RINGCLIMB_SIM_CLAMP_OUT_N1_E2E_DATA_ID, node->id);
+    uint8_t did = (uint8_t)RC_NODE_ID(RINGCLIMB_SIM_CLAMP_OUT_N1_E2E_DATA_ID, node->id);
     if (len < 0 || rc_e2e_tx_protect(&node->io.tx_clamp_out, did, buf, (uint8_t)len) != 0) {
         len = -1;
     }
-    rc_ring_send(node, RC_ID(RINGCLIMB_SIM_CLAMP_OUT_N1_FRAME_ID, node->id), buf, len);
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_SIM_CLAMP_OUT_N1_FRAME_ID, node->id), buf, len);
 }
 
 static void rc_ring_send_clamp_state(rc_node_t *node)
@@ -286,11 +261,11 @@ static void rc_ring_send_clamp_state(rc_node_t *node)
     uint32_t t = node->now_ms - node->io.clamp_since_ms;
     m.time_in_state_ms = (uint16_t)(t > 0xFFFFu ? 0xFFFFu : t);
     int len = ringclimb_clamp_state_n1_pack(buf, &m, sizeof buf);
-    uint8_t did = (uint8_t)RC_ID(RINGCLIMB_CLAMP_STATE_N1_E2E_DATA_ID, node->id);
+    uint8_t did = (uint8_t)RC_NODE_ID(RINGCLIMB_CLAMP_STATE_N1_E2E_DATA_ID, node->id);
     if (len < 0 || rc_e2e_tx_protect(&node->io.tx_clamp_state, did, buf, (uint8_t)len) != 0) {
         len = -1;
     }
-    rc_ring_send(node, RC_ID(RINGCLIMB_CLAMP_STATE_N1_FRAME_ID, node->id), buf, len);
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_CLAMP_STATE_N1_FRAME_ID, node->id), buf, len);
 }
 
 static uint16_t rc_leg_10um(int32_t um)
@@ -312,7 +287,7 @@ static void rc_ring_send_legs(rc_node_t *node, const rc_gait_out_t *g)
                                      buf, (uint8_t)len) != 0) {
         len = -1;
     }
-    rc_ring_send(node, RINGCLIMB_SIM_LEG_SET123_N1_FRAME_ID, buf, len);
+    rc_node_send(node, RINGCLIMB_SIM_LEG_SET123_N1_FRAME_ID, buf, len);
     struct ringclimb_sim_leg_set456_n1_t b = {0};
     b.enable = a.enable;
     b.leg4_set_10um = rc_leg_10um(g->leg_set_um[3]);
@@ -323,7 +298,7 @@ static void rc_ring_send_legs(rc_node_t *node, const rc_gait_out_t *g)
                                      buf, (uint8_t)len) != 0) {
         len = -1;
     }
-    rc_ring_send(node, RINGCLIMB_SIM_LEG_SET456_N1_FRAME_ID, buf, len);
+    rc_node_send(node, RINGCLIMB_SIM_LEG_SET456_N1_FRAME_ID, buf, len);
 }
 
 static void rc_ring_send_request(rc_node_t *node, bool open_b)
@@ -343,7 +318,7 @@ static void rc_ring_send_request(rc_node_t *node, bool open_b)
                                      (uint8_t)len) != 0) {
         len = -1;
     }
-    rc_ring_send(node, RINGCLIMB_CLAMP_REQUEST_N1_FRAME_ID, buf, len);
+    rc_node_send(node, RINGCLIMB_CLAMP_REQUEST_N1_FRAME_ID, buf, len);
 }
 
 /* Node's own centring set: the fit and the three readings it used (telemetry). */
@@ -367,7 +342,7 @@ static void rc_ring_send_centring(rc_node_t *node, uint8_t interval)
         m.method = io->fit_beam ? 1u : 0u;
         m.valid = io->us_echo;
         m.used = io->us_echo;
-        rc_ring_send(node, RC_ID(RINGCLIMB_CENTRING_N1_FRAME_ID, node->id), buf,
+        rc_node_send(node, RC_NODE_ID(RINGCLIMB_CENTRING_N1_FRAME_ID, node->id), buf,
                      ringclimb_centring_n1_pack(buf, &m, sizeof buf));
     }
 }
@@ -409,7 +384,7 @@ static void rc_ring_send_interval(rc_node_t *node, const rc_gait_out_t *g)
         m.step_um = g->ik_step_um;
         m.verdict = rc_verdict(g->ik_verdict);
         m.frame = g->ik_frame_a_in_b ? 1u : 0u;
-        rc_ring_send(node, RINGCLIMB_IK_POSE_N1_FRAME_ID, buf,
+        rc_node_send(node, RINGCLIMB_IK_POSE_N1_FRAME_ID, buf,
                      ringclimb_ik_pose_n1_pack(buf, &m, sizeof buf));
     }
     for (uint8_t k = 0; k < 6u; ++k) {
@@ -424,7 +399,7 @@ static void rc_ring_send_interval(rc_node_t *node, const rc_gait_out_t *g)
         m.leg6_q8 = g->ik_len_q8[5];
         m.verdict = rc_verdict(g->ik_verdict);
         m.limit_mask = 0u;
-        rc_ring_send(node, RINGCLIMB_IK_LEGS_N1_FRAME_ID, buf,
+        rc_node_send(node, RINGCLIMB_IK_LEGS_N1_FRAME_ID, buf,
                      ringclimb_ik_legs_n1_pack(buf, &m, sizeof buf));
     }
     if (g->used_ring == RC_RING_A && g->ik_step_um != 0) {
@@ -441,7 +416,7 @@ static void rc_ring_send_fault(rc_node_t *node, uint8_t code, int32_t detail)
     m.code = code;
     m.count = 1u;
     m.detail = detail;
-    rc_ring_send(node, RC_ID(RINGCLIMB_FAULT_REPORT_N1_FRAME_ID, node->id), buf,
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_FAULT_REPORT_N1_FRAME_ID, node->id), buf,
                  ringclimb_fault_report_n1_pack(buf, &m, sizeof buf));
 }
 
@@ -554,7 +529,7 @@ static void rc_ring_master(rc_node_t *node)
         uint8_t buf[8];
         m.travel_um = g->progress_um[g->job == RC_CMD_DESCEND ? 1 : 0];
         m.target_um = g->target_um;
-        rc_ring_send(node, RINGCLIMB_PROGRESS_N1_FRAME_ID, buf,
+        rc_node_send(node, RINGCLIMB_PROGRESS_N1_FRAME_ID, buf,
                      ringclimb_progress_n1_pack(buf, &m, sizeof buf));
     }
 }

@@ -13,7 +13,8 @@ required; every other table and key has a default):
 * ``[legs]``, ``[clamps]`` — plant actuator parameters (:mod:`hil.plant.actuators`).
 * ``[start]`` — where the robot is put on the structure (:class:`hil.plant.plant.StartPose`).
 * ``[control]`` — firmware settings: ``period_ms``, ``step_mm``, ``step_min_mm``,
-  ``step_max_mm``, ``adaptive``, ``centring = "beam" | "paper"``, and ``[control.firmware]``:
+  ``step_max_mm``, ``adaptive``, ``centring = "beam" | "paper"``, ``steering = "axis" | "paper"``,
+  and ``[control.firmware]``:
   raw firmware parameters by name (``host.params.PARAM_IDS``), integers in their units.
 * ``[[commands]]`` — ``command`` (``climb``, ``descend``, ``home``, ``stop``, ``estop``,
   ``resume``), ``mm`` (distance, climb/descend only), ``at_s``, ``after`` (``"start"``: ``at_s``
@@ -94,6 +95,9 @@ class ControlConfig:
     adaptive: bool = param(True, doc="adapt Δ to the measured curvature")
     centring: str = param("beam", choices=("beam", "paper"),
                           doc="beam-aware centring or the paper's circle through three points")
+    steering: str = param("axis", choices=("axis", "paper"),
+                          doc="the step's direction: along the centre line through both rings' "
+                              "centres, or the paper's update (towards the corrected centre)")
     firmware: dict[str, int] = field(default_factory=dict, metadata={
         "doc": "raw firmware parameters by name (host.params.PARAM_IDS), integer values"})
 

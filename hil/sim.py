@@ -58,6 +58,7 @@ def firmware_params(sc: Scenario) -> dict[str, int]:
         "step_max_um": int(round(c.step_max_mm * 1000)),
         "step_adaptive": int(c.adaptive),
         "centring_beam": int(c.centring == "beam"),
+        "steering": int(c.steering == "axis"),
         "beam_half_angle_mdeg": int(round(sc.sensors.half_angle_deg * 1000)),
         "leg_min_um": sc.robot.leg_min_um,
         "leg_max_um": sc.robot.leg_max_um,

@@ -28,6 +28,7 @@ PARAM_IDS: dict[str, int] = {
     "fit_max_radius_um": 19,
     "clearance_min_um": 20,
     "centring_deadband_um": 21,
+    "steering": 22,
 }
 
 

@@ -146,14 +146,15 @@ static rc_ring_t rc_gait_leading(const rc_gait_t *g)
 
 /* ---------------------------------------------------------------- planning */
 
-/* The candidate pose for a step of |delta_um| with the measured centring. */
-static int rc_gait_candidate(const rc_gait_t *g, const rc_params_t *p, const rc_pose_t *phase,
-                             int32_t dx_um, int32_t dy_um, int32_t delta_um, rc_pose_t *cand)
+/* The paper's update (steering 0): the free ring advances delta along its normal while shifting
+ * by the measured offset, its new normal pointing at the corrected centre (rc_pose_step).  Every
+ * correction therefore also tilts the ring; offsets within the dead band are taken as sensor
+ * noise (else noise would make the normal wander), and the shift is what exceeds the band, capped
+ * at tan(5 deg) of the step (a short step with a large shift would tilt the ring steeply). */
+static int rc_gait_candidate_paper(const rc_gait_t *g, const rc_params_t *p,
+                                   const rc_pose_t *phase, int32_t dx_um, int32_t dy_um,
+                                   int32_t delta_um, rc_pose_t *cand)
 {
-    /* The centring shift: offsets within the dead band are sensor noise (each correction also
-     * tilts the ring's normal, so noise would make it wander); beyond it the shift is what
-     * exceeds the band, capped at tan(5 deg) of the step (a short step with a large shift
-     * would tilt the ring steeply). */
     int64_t lat2 = (int64_t)dx_um * dx_um + (int64_t)dy_um * dy_um;
     int64_t band = p->v[RC_P_CENTRING_DEADBAND_UM];
     int64_t cap = rc_shr_round((int64_t)delta_um * RC_GAIT_LATERAL_Q30, 30u);
@@ -168,6 +169,67 @@ static int rc_gait_candidate(const rc_gait_t *g, const rc_params_t *p, const rc_
     }
     int32_t dy_phase = g->free == RC_RING_A ? -dy_um : dy_um;
     return rc_pose_step(phase, dx_um, dy_phase, rc_gait_sign(g) * delta_um, cand);
+}
+
+/* Axis steering (steering 1): the structure's centre line is estimated from both rings.  In the
+ * phase frame the fixed ring's centre is c0 = (its offset, 0) — averaged over the phase, the ring
+ * does not move — and the free ring's is c1 = p + dx X + dy Y.  For a circular arc the tangent at
+ * c1 is the fixed ring's normal e_z mirrored about the chord u = c1 - c0: t1 = 2 (u.e_z) u - e_z;
+ * the new normal is the mean of chord and mirror, (u + t1) / 2, which keeps half the curvature
+ * correction and halves (instead of passing on) an orientation error of the fixed ring.  The ring
+ * moves to c1 + delta * t, normal t: a centring correction shifts it without tilting it, and the
+ * direction carries the sensors' noise divided by the ring spacing, not by the step. */
+static int rc_gait_candidate_axis(const rc_gait_t *g, const rc_pose_t *phase, int32_t dx_um,
+                                  int32_t dy_um, int32_t delta_um, rc_pose_t *cand)
+{
+    int32_t dy_phase = g->free == RC_RING_A ? -dy_um : dy_um;
+    int32_t fdy_phase = g->free == RC_RING_A ? -g->fix_dy_um : g->fix_dy_um;
+    const q30_t *m = phase->r.m;
+    rc_pose_t virt = *phase;
+    int64_t u[3];
+    for (int c = 0; c < 3; ++c) {
+        int64_t off = rc_shr_round((int64_t)m[3 * c] * dx_um + (int64_t)m[3 * c + 1] * dy_phase,
+                                   30u);
+        int64_t c1 = (int64_t)phase->p_um[c] + off;
+        if (c1 > INT32_MAX || c1 < INT32_MIN) {
+            return RC_ERR_OVERFLOW;
+        }
+        virt.p_um[c] = (int32_t)c1;
+        u[c] = c1;
+    }
+    u[0] -= g->fix_dx_um;
+    u[1] -= fdy_phase;
+    q30_t uh[3];
+    int rc = rc_vec_normalise(u, uh);
+    if (rc != RC_OK) {
+        return rc;
+    }
+    /* (u + 2 (u.e_z) u - e_z) / 2 in Q31, normalised */
+    int64_t t[3];
+    for (int c = 0; c < 3; ++c) {
+        t[c] = (int64_t)uh[c] + rc_shr_round((int64_t)uh[2] * uh[c] * 2, 30u);
+    }
+    t[2] -= RC_Q30_ONE;
+    q30_t th[3];
+    rc = rc_vec_normalise(t, th);
+    if (rc != RC_OK) {
+        return rc;
+    }
+    /* a pose at c1 whose normal is t: rc_pose_step then advances delta along t and rebuilds the
+     * frame from the old Y (rc_pose_step reads only Y and Z of the rotation for a pure advance) */
+    for (int c = 0; c < 3; ++c) {
+        virt.r.m[3 * c + 2] = th[c];
+    }
+    return rc_pose_step(&virt, 0, 0, rc_gait_sign(g) * delta_um, cand);
+}
+
+static int rc_gait_candidate(const rc_gait_t *g, const rc_params_t *p, const rc_pose_t *phase,
+                             int32_t dx_um, int32_t dy_um, int32_t delta_um, rc_pose_t *cand)
+{
+    if (p->v[RC_P_STEERING] != 0 && g->fix_n > 0u) {
+        return rc_gait_candidate_axis(g, phase, dx_um, dy_um, delta_um, cand);
+    }
+    return rc_gait_candidate_paper(g, p, phase, dx_um, dy_um, delta_um, cand);
 }
 
 static int rc_gait_try(const rc_gait_t *g, const rc_params_t *p, const rc_robot_t *probot,
@@ -445,6 +507,7 @@ void rc_gait_init(rc_gait_t *gait, const rc_pose_t *start_pose_ba)
 static void rc_gait_start_phase(rc_gait_t *g, rc_ring_t free, uint32_t now_ms)
 {
     g->free = free;
+    g->fix_n = 0; /* the fixed ring's centre is averaged afresh in each phase */
     g->phase_intervals = 0;
     g->have_z_prev = false;
     rc_gait_enter(g, RC_GS_RELEASE, now_ms);
@@ -536,6 +599,24 @@ static void rc_gait_interpolate(rc_gait_t *g, const rc_params_t *p)
     }
 }
 
+/* Average the fixed ring's centring over the phase: it does not move while it holds, so each
+ * new result refines c0 (a running mean over the first 8, then an exponential mean, 1/8). */
+static void rc_gait_track_fixed(rc_gait_t *g, const rc_gait_in_t *in)
+{
+    rc_ring_t fixed = rc_other(g->free);
+    if (!in->centring_valid[fixed] || in->centring_code[fixed] != RC_OK ||
+        (g->fix_n > 0u && in->centring_seq[fixed] == g->fix_seq)) {
+        return;
+    }
+    g->fix_seq = in->centring_seq[fixed];
+    if (g->fix_n < 8u) {
+        g->fix_n++;
+    }
+    int64_t n = (int64_t)g->fix_n;
+    g->fix_dx_um += (int32_t)rc_div_round((int64_t)in->centring_dx_um[fixed] - g->fix_dx_um, n);
+    g->fix_dy_um += (int32_t)rc_div_round((int64_t)in->centring_dy_um[fixed] - g->fix_dy_um, n);
+}
+
 void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
                   rc_gait_out_t *out)
 {
@@ -550,6 +631,7 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
         }
         g->legs_initialised = true;
     }
+    rc_gait_track_fixed(g, in);
     /* commands */
     if (in->command == RC_CMD_ESTOP) {
         if (g->state == RC_GS_MOVE || g->state == RC_GS_HOLD) {

@@ -113,6 +113,10 @@ typedef struct {
     rc_pose_t pose_ba;            /* B in A, last valid */
     int32_t progress_um[2];       /* signed travel of each ring along the path */
     int32_t step_um;              /* the current interval step (adaptive) */
+    int32_t fix_dx_um;            /* the fixed ring's centring, averaged over the phase */
+    int32_t fix_dy_um;
+    uint32_t fix_seq;             /* the last of its results taken in */
+    uint32_t fix_n;               /* results averaged (capped: a running mean, then 1/8) */
     q30_t z_prev[3];              /* free ring's normal before the last interval (curvature) */
     bool have_z_prev;
     uint32_t t_state_ms;          /* when the current state began */

@@ -28,6 +28,7 @@ typedef enum {
     RC_P_FIT_MAX_RADIUS_UM,
     RC_P_CLEARANCE_MIN_UM,
     RC_P_CENTRING_DEADBAND_UM,
+    RC_P_STEERING,
     RC_PARAM_COUNT
 } rc_param_index_t;
 

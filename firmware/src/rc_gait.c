@@ -9,8 +9,11 @@
 #define RC_GAIT_SETTLE_MS 80u           /* a full sensor cycle (3 x 20 ms) plus one period */
 #define RC_GAIT_SETTLE_TIMEOUT_MS 2000u
 #define RC_GAIT_LEG_MARGIN_MS 2000u     /* leg travel time budget beyond distance / speed */
-#define RC_GAIT_TURN_Q30 37480660       /* 2 deg in rad, Q30: the adaptive step's target turn */
+#define RC_GAIT_TURN_URAD 17453         /* 1 deg: the adaptive step's target turn per interval */
+#define RC_GAIT_HOME_TURN_Q30 37480660  /* 2 deg in rad, Q30: largest turn of a homing sub-step */
 #define RC_GAIT_LATERAL_Q30 93940286    /* tan(5 deg), Q30: largest centring shift per step */
+#define RC_GAIT_FEEDBACK_UM 100000      /* axis steering: offset feedback baseline past the step */
+#define RC_GAIT_KAPPA_BASE_UM 30000     /* curvature: the shortest travel a turn is divided by */
 
 /* ---------------------------------------------------------------- frame helpers */
 
@@ -174,11 +177,14 @@ static int rc_gait_candidate_paper(const rc_gait_t *g, const rc_params_t *p,
 /* Axis steering (steering 1): the structure's centre line is estimated from both rings.  In the
  * phase frame the fixed ring's centre is c0 = (its offset, 0) — averaged over the phase, the ring
  * does not move — and the free ring's is c1 = p + dx X + dy Y.  For a circular arc the tangent at
- * c1 is the fixed ring's normal e_z mirrored about the chord u = c1 - c0: t1 = 2 (u.e_z) u - e_z;
- * the new normal is the mean of chord and mirror, (u + t1) / 2, which keeps half the curvature
- * correction and halves (instead of passing on) an orientation error of the fixed ring.  The ring
- * moves to c1 + delta * t, normal t: a centring correction shifts it without tilting it, and the
- * direction carries the sensors' noise divided by the ring spacing, not by the step. */
+ * c1 is the fixed ring's normal e_z mirrored about the chord u = c1 - c0: m = 2 (u.e_z) u - e_z.
+ * The new normal is t = (u + m) / 2 plus a correction from the offset measured after this ring's
+ * previous step of the phase, which is that step's direction error times its length:
+ * t += (c1 - p) / (step_prev + 100 mm) (the 100 mm keep short, noisy steps from steering hard).
+ * The chord alone would leave a ring tilted by half the bend between the rings, the mirror alone
+ * passes the fixed ring's error on undamped; the offset feedback removes what both leave.  The
+ * ring moves to c1 + delta t with normal t: a centring correction shifts it without tilting it,
+ * and the direction carries the sensors' noise divided by the ring spacing, not by the step. */
 static int rc_gait_candidate_axis(const rc_gait_t *g, const rc_pose_t *phase, int32_t dx_um,
                                   int32_t dy_um, int32_t delta_um, rc_pose_t *cand)
 {
@@ -187,10 +193,10 @@ static int rc_gait_candidate_axis(const rc_gait_t *g, const rc_pose_t *phase, in
     const q30_t *m = phase->r.m;
     rc_pose_t virt = *phase;
     int64_t u[3];
+    int64_t off[3];
     for (int c = 0; c < 3; ++c) {
-        int64_t off = rc_shr_round((int64_t)m[3 * c] * dx_um + (int64_t)m[3 * c + 1] * dy_phase,
-                                   30u);
-        int64_t c1 = (int64_t)phase->p_um[c] + off;
+        off[c] = rc_shr_round((int64_t)m[3 * c] * dx_um + (int64_t)m[3 * c + 1] * dy_phase, 30u);
+        int64_t c1 = (int64_t)phase->p_um[c] + off[c];
         if (c1 > INT32_MAX || c1 < INT32_MIN) {
             return RC_ERR_OVERFLOW;
         }
@@ -204,10 +210,13 @@ static int rc_gait_candidate_axis(const rc_gait_t *g, const rc_pose_t *phase, in
     if (rc != RC_OK) {
         return rc;
     }
-    /* (u + 2 (u.e_z) u - e_z) / 2 in Q31, normalised */
-    int64_t t[3];
+    int64_t t[3]; /* 2 t, Q30 */
     for (int c = 0; c < 3; ++c) {
         t[c] = (int64_t)uh[c] + rc_shr_round((int64_t)uh[2] * uh[c] * 2, 30u);
+        if (g->phase_intervals > 0u && g->last_step_um > 0) {
+            t[c] += rc_div_round(off[c] * RC_Q30_ONE,
+                                 rc_gait_sign(g) * (g->last_step_um + RC_GAIT_FEEDBACK_UM));
+        }
     }
     t[2] -= RC_Q30_ONE;
     q30_t th[3];
@@ -275,22 +284,29 @@ static void rc_gait_report(const rc_gait_t *g, const rc_pose_t *pose, int32_t st
     out->used_ring = g->free;
 }
 
-/* Adapt the step to the turn of the free ring's normal over the last interval. */
+/* Adapt the step to the curvature: the turn of the free ring's normal over the last interval per
+ * unit of travel, smoothed over intervals (an exponential mean, 1/4: the sensors' noise turns the
+ * normal a little at every step, a bend turns it steadily), gives the next step as the travel
+ * that turns the normal by the target.  The step grows at most twofold per interval. */
 static void rc_gait_adapt(rc_gait_t *g, const rc_params_t *p, const rc_pose_t *phase_new,
                           int32_t delta_done)
 {
     q30_t z[3];
     rc_mat3_col(&phase_new->r, 2, z);
-    if (p->v[RC_P_STEP_ADAPTIVE] != 0 && g->have_z_prev && delta_done == g->step_um) {
+    if (p->v[RC_P_STEP_ADAPTIVE] != 0 && g->have_z_prev && delta_done > 0) {
         int64_t c = rc_shr_round(rc_vec_dot_q30(g->z_prev, z), 30u); /* cos(turn), Q30 */
         int64_t one_minus = RC_Q30_ONE - c;
-        int64_t step = p->v[RC_P_STEP_MAX_UM];
+        int64_t kappa = 0; /* µrad per mm */
         if (one_minus > 0) {
-            /* turn = sqrt(2 (1 - c)) rad; next step = step * target_turn / turn */
+            /* turn = sqrt(2 (1 - c)) rad */
             uint32_t turn = rc_isqrt64((uint64_t)(2 * one_minus) << 30); /* Q30 */
-            if (turn > 0u) {
-                step = rc_div_round((int64_t)delta_done * RC_GAIT_TURN_Q30, (int64_t)turn);
-            }
+            int64_t base = delta_done > RC_GAIT_KAPPA_BASE_UM ? delta_done : RC_GAIT_KAPPA_BASE_UM;
+            kappa = rc_div_round((int64_t)turn * 1000000000, base << 30);
+        }
+        g->kappa_urad_mm += (int32_t)rc_div_round(kappa - g->kappa_urad_mm, 4);
+        int64_t step = p->v[RC_P_STEP_MAX_UM];
+        if (g->kappa_urad_mm > 0) {
+            step = rc_div_round((int64_t)RC_GAIT_TURN_URAD * 1000, g->kappa_urad_mm);
         }
         int64_t grow = 2 * (int64_t)g->step_um;
         if (step > grow) {
@@ -366,6 +382,7 @@ static bool rc_gait_plan(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_i
     rc_gait_adapt(g, p, &cand, delta);
     rc_gait_pose_ba_from_phase(&cand, g->free, &g->pose_ba);
     g->progress_um[g->free] += g->job == RC_CMD_DESCEND ? -delta : delta;
+    g->last_step_um = delta;
     g->intervals++;
     return true;
 }
@@ -462,7 +479,7 @@ static uint32_t rc_gait_home_substeps(const rc_gait_t *g, const rc_params_t *p)
         a2 += d * d;
     }
     uint32_t ang = rc_isqrt64((uint64_t)a2); /* Q30, ~ rotation angle in rad * sqrt(2) */
-    uint32_t na = ang / (uint32_t)RC_GAIT_TURN_Q30 + 1u;
+    uint32_t na = ang / (uint32_t)RC_GAIT_HOME_TURN_Q30 + 1u;
     return na > n ? na : n;
 }
 
@@ -520,6 +537,7 @@ static void rc_gait_begin_job(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_g
     g->fault = RC_GF_NONE;
     g->idle_phases = 0;
     g->step_um = p->v[RC_P_STEP_UM];
+    g->kappa_urad_mm = 0;
     if (in->command == RC_CMD_HOME) {
         if (g->path_len == 0u) {
             g->job = RC_CMD_NONE; /* already home */

@@ -4,9 +4,11 @@
  * command.  No globals; all memory is in rc_gait_t.
  *
  * Phases.  One ring is "free" (its clamp open) while the other holds.  An interval: take the free
- * ring's centring (dx, dy), step its pose by the paper's update (advance delta along its normal,
- * shift by (dx, dy)), run IK with the contour condition, command the legs, wait until they
- * arrive and the sensors have seen the new position.  When the next step fails the contour
+ * ring's centring (dx, dy), step its pose — by the paper's update (advance delta along its normal,
+ * shift by (dx, dy); parameter steering = 0) or, by default, along the centre line estimated
+ * through both rings' centres (steering = 1, see rc_gait_candidate_axis) — run IK with the
+ * contour condition, command the legs, wait until they arrive and the sensors have seen the new
+ * position.  The step adapts to the curvature (the smoothed turn of the normal per mm).  When the next step fails the contour
  * condition, the largest feasible step (bisected down to 1 mm) is taken and the phase ends: the
  * free ring clamps; only once its clamp is confirmed is the other released.  Climbing moves ring B
  * then ring A; descending moves A then B.  Every phase's starting pose is stored, so `home`
@@ -117,7 +119,9 @@ typedef struct {
     int32_t fix_dy_um;
     uint32_t fix_seq;             /* the last of its results taken in */
     uint32_t fix_n;               /* results averaged (capped: a running mean, then 1/8) */
+    int32_t last_step_um;         /* the free ring's previous step in this phase */
     q30_t z_prev[3];              /* free ring's normal before the last interval (curvature) */
+    int32_t kappa_urad_mm;        /* smoothed curvature: turn of the normal per mm of travel */
     bool have_z_prev;
     uint32_t t_state_ms;          /* when the current state began */
     uint32_t t_deadline_ms;

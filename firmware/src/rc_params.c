@@ -34,7 +34,7 @@ static const rc_param_def_t rc_param_table[RC_PARAM_COUNT] = {
                                "least gap kept between a ring and the structure"},
     [RC_P_CENTRING_DEADBAND_UM] = {"centring_deadband_um", 21, 0, 20000, 3000,
                                    "paper steering: offsets below this are not applied"},
-    [RC_P_STEERING] = {"steering", 22, 0, 1, 1, "1: along the axis through both centres, 0: paper's"},
+    [RC_P_STEERING] = {"steering", 22, 0, 1, 1, "1: along the axis of both centres, 0: paper's"},
 };
 
 const rc_param_def_t *rc_param_def(int index)

@@ -1,23 +1,32 @@
 """Cortex-M4 figures of the firmware core: size, stack and instructions per kernel under QEMU.
 
-``python -m hil.bench_target --out build/bench`` builds the target (``make firmware
-TARGET=cortex-m4``), writes ``build/bench/target.json`` and ``instructions_per_interval.png`` and
+``python -m hil.bench_target --out build/bench [--scenario S --height H | --run DIR]`` builds the
+target (``make firmware TARGET=cortex-m4``), records the climb to replay (``OUT/replay_sim``),
+writes ``build/bench/target.json`` and ``instructions_per_interval.png`` and
 prints the JSON.
 
 * ``flash_bytes`` / ``ram_bytes``: the node core image ``ringcore.elf`` (vectors + code + rodata +
   .data image; static .data + .bss, the stack reserve not included).
-* ``stack_bytes``: worst case painted high-water mark (the reset handler paints the stack; the
-  mark is read back after running every kernel in kernels.elf and the console commands in
-  ringcore.elf); also the largest -fstack-usage frame and the static call-graph bound of each
-  kernel (``stack_method`` says which number is which).
+* ``stack_bytes``: the node's worst painted high-water mark (the reset handler paints the stack;
+  the mark is read back after replaying a recorded climb through each node in replay.elf and
+  after the console commands in ringcore.elf); also kernels.elf's mark, the largest
+  -fstack-usage frame and the static call-graph bound of each kernel and of rc_node_rx
+  (``stack_method`` says which number is which).
 * instructions: counted by QEMU with ``-icount shift=0`` (one instruction per ns of virtual time)
   and SysTick read around each call with an instruction-exact vernier (rc_cm4_clock.S); a loop
   of known length checks the counts to the instruction.  A count covers the call itself
   (argument set-up, branch, return) besides the kernel.
 * ``interval_instructions_*``: one control interval (circle fit + pose update + IK with all
   checks) over a SYNTHETIC climb (straight tube, random centring offsets, reset to the start
-  pose when the contour condition fails): not yet a replayed HIL run.  The replay of a recorded
-  climb (issue #4) will add ``instr_per_interval_median/max``.
+  pose when the contour condition fails), the kernels alone.
+* ``instr_per_interval_median/max``: a REPLAYED HIL run (``hil/replay.py``): ``ringclimb sim``
+  records a climb (default: the palm trunk, 1 m), both nodes' received frames go through the
+  node core in ``replay.elf`` under QEMU (every frame they send must be identical to the host
+  run's), and the instructions of every tick are counted; an interval's figure is everything
+  node 1 did in the tick in which the gait started that interval (all its received frames,
+  among them the ultrasonic readings and their circle fit, and the control step: gait, pose
+  update, IK with its checks, the telemetry frames).  The plot ``instructions_per_interval.png``
+  shows the replayed intervals and every tick.
 """
 
 from __future__ import annotations
@@ -25,14 +34,17 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from hil import replay as rp
 from hil import target as tgt
-from hil.core import RC_OK, Core
+from hil.core import RC_OK, ROOT, Core
 from hil.robot import DEFAULT_ROBOT
 
 log = logging.getLogger(__name__)
@@ -137,7 +149,8 @@ def instruction_figures(m: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def stack_figures(build_dir: Path, kernels_high_water: int) -> dict[str, Any]:
+def stack_figures(build_dir: Path, kernels_high_water: int,
+                  replay: dict[int, rp.NodeReplay]) -> dict[str, Any]:
     console = tgt.run_console(CONSOLE_SCRIPT, image=build_dir / "ringcore.elf")
     if console.returncode != 0:
         raise tgt.TargetError(console.describe())
@@ -149,18 +162,26 @@ def stack_figures(build_dir: Path, kernels_high_water: int) -> dict[str, Any]:
     for entry in ("rc_ik", "rc_fit_circle3", "rc_pose_step"):
         b, chain = tgt.callgraph_stack_bound(build_dir / "obj", entry, lib)
         bounds[entry] = {"bytes": b, "chain": chain}
+    hal = ["rc_hal_can_send", "rc_hal_params_store"]
+    b, chain = tgt.callgraph_stack_bound(build_dir / "obj", "rc_node_rx", lib, hal)
+    bounds["rc_node_rx"] = {"bytes": b, "chain": chain}
     top = frames[0] if frames else None
+    replayed = {f"replay_node{n}": r.run.summary.stack_used for n, r in replay.items()}
     return {
-        "stack_bytes": max(node_used, kernels_high_water),
+        "stack_bytes": max(node_used, *replayed.values()),
         "stack_method": (
-            "painted: the reset handler fills the stack with a pattern; stack_bytes is the larger "
-            "high-water mark of kernels.elf after running every kernel (measured path, called "
-            "from the vector harness) and of ringcore.elf after console commands (help, ik with "
-            "the guard, fit, params): what was written, not a static bound.  Also given: the "
-            "largest single frame from -fstack-usage and the call-graph bound of each kernel "
-            "(-fcallgraph-info=su; libgcc helpers read off the disassembly)"
+            "painted: the reset handler fills the stack with a pattern and the high-water mark "
+            "is read back at the end; stack_bytes is the worst of replay.elf after replaying a "
+            "recorded climb through each node (the node core as the bus drives it, plus the "
+            "replay loop's own frame) and of ringcore.elf after console commands (help, ik with "
+            "the guard, fit, params): what was written, not a static bound.  Also given: "
+            "kernels.elf after every kernel (the vector harness, not the node), the largest "
+            "single frame from -fstack-usage and the call-graph bound of each kernel and of "
+            "rc_node_rx (-fcallgraph-info=su; libgcc helpers read off the disassembly; the "
+            "HAL callbacks of replay.elf for the indirect calls)"
         ),
-        "stack_painted": {"ringcore_console": node_used, "kernels_all": kernels_high_water},
+        "stack_painted": {"ringcore_console": node_used, **replayed,
+                          "kernels_all": kernels_high_water},
         "stack_su_max_frame": {"function": top.function, "bytes": top.bytes,
                                "location": top.location} if top else None,
         "stack_callgraph_bound": bounds,
@@ -178,58 +199,123 @@ def ik_profile(core: Core) -> dict[str, float]:
     return {k: round(v, 1) for k, v in prof.items() if k not in harness}
 
 
-def plot(m: dict[str, Any], path: Path) -> None:
+def replay_source(out: Path, scenario: str, height_mm: float) -> Path:
+    """`ringclimb sim SCENARIO --height H --out OUT/replay_sim` (the host build); its folder."""
+    run = out / "replay_sim"
+    env = tgt.clean_env()
+    env.setdefault("RINGCLIMB_FW", str(ROOT / "build" / "host" / "ringfw"))
+    cmd = [sys.executable, "-m", "host.cli", "sim", scenario, "--height", str(height_mm),
+           "--out", str(run)]
+    log.info("recording the climb to replay: %s", " ".join(cmd[2:]))
+    proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800,
+                          check=False)
+    if proc.returncode not in (0, 1) or not (run / "trace.log").exists():
+        raise tgt.TargetError(f"ringclimb sim failed ({proc.returncode}): {proc.stderr[-2000:]}")
+    return run
+
+
+def replay_figures(run_dir: Path, replay: dict[int, rp.NodeReplay]) -> dict[str, Any]:
+    n1 = replay[1].run
+    counts = rp.interval_counts(n1)
+    control = np.array([t.instr_control for t in n1.ticks if t.interval_ran], dtype=np.int64)
+    report = json.loads((run_dir / "report.json").read_text())
+    run = (f"ringclimb sim {report['scenario']} --height {report['target_height_mm']:g} (seed "
+           f"{report['seed']}, sim result {report['result']}, {report['sim_time_s']} s "
+           "simulated)")
+    per_node = {}
+    for n, r in replay.items():
+        # tick 1 carries the scenario's parameter set (ParamRequest frames): shown apart
+        t = np.array([x.instr for x in r.run.ticks[1:]], dtype=np.int64)
+        per_node[f"node{n}"] = {
+            "ticks": len(r.run.ticks), "frames_in": r.run.summary.frames_in,
+            "frames_compared": r.frames_compared, "identical": r.mismatch is None,
+            "first_mismatch": None if r.mismatch is None else str(r.mismatch),
+            "instr_per_tick_median": _median(t), "instr_per_tick_max": int(t.max()),
+            "instr_first_tick_with_parameters": r.run.ticks[0].instr,
+        }
+    return {
+        "instr_per_interval_median": _median(counts),
+        "instr_per_interval_max": int(counts.max()) if counts.size else 0,
+        "instr_per_interval_control_step": _stats(control),
+        "replay_intervals": int(counts.size),
+        "replay_identical": all(r.mismatch is None for r in replay.values()),
+        "replay_nodes": per_node,
+        "replay_run": run,
+        "replay_source": (
+            f"{run}: trace.log replayed through both nodes of replay.elf; an interval's "
+            "count is everything node 1 did in the tick in which the gait started it (received "
+            "frames with the circle fit, gait, pose update, IK with all checks, telemetry); "
+            "control_step is the SimTick frame's part of it"
+        ),
+    }
+
+
+def plot(replay: dict[int, rp.NodeReplay], source: str, path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    res: tgt.Response = m["climb_res"]
-    assert res.counts is not None
-    c = res.counts
-    x = np.arange(len(c))
-    fig, ax = plt.subplots(figsize=(11, 4.5))
-    ax.bar(x, c[:, 0], width=1.0, label="circle fit", color="#4c72b0")
-    ax.bar(x, c[:, 1], width=1.0, bottom=c[:, 0], label="pose update", color="#55a868")
-    ax.bar(x, c[:, 2], width=1.0, bottom=c[:, 0] + c[:, 1], label="IK + contour checks + guard",
-           color="#c44e52")
-    ax.plot(x, c[:, 3], "k.", ms=2, label="whole interval (timed in one)")
-    ax.axhline(tgt.INTERVAL_BUDGET_INSTRUCTIONS, color="orange", ls="--",
-               label=f"budget {tgt.INTERVAL_BUDGET_INSTRUCTIONS} (median)")
-    resets = np.flatnonzero(m["climb"].reset_after)
-    for r in resets:
-        ax.axvline(r + 0.5, color="grey", lw=0.5, alpha=0.5)
-    ax.set_xlabel("control interval (grey lines: contour condition failed, reset to start pose)")
-    ax.set_ylabel("instructions (Cortex-M4, QEMU -icount)")
-    ax.set_title("Instructions per control interval — SYNTHETIC climb (straight tube, random "
-                 "centring offsets; not a replayed HIL run)", fontsize=10)
-    ax.set_xlim(-1, len(c))
-    ax.set_ylim(0, 1.3 * max(float(c[:, 3].max()), tgt.INTERVAL_BUDGET_INSTRUCTIONS))
-    ax.legend(loc="upper right", fontsize=8, ncol=3)
+    n1 = replay[1].run
+    iv = [t for t in n1.ticks if t.interval_ran]
+    x = np.arange(len(iv))
+    whole = np.array([t.instr for t in iv])
+    ctrl = np.array([t.instr_control for t in iv])
+    budget = tgt.INTERVAL_BUDGET_INSTRUCTIONS
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(11, 7.5), height_ratios=[3, 2])
+    ax.bar(x, ctrl, width=0.8, color="#c44e52", label="control step (gait, pose update, IK "
+           "+ checks, telemetry)")
+    ax.bar(x, whole - ctrl, width=0.8, bottom=ctrl, color="#4c72b0",
+           label="received frames (circle fit, E2E checks)")
+    ax.axhline(budget, color="orange", ls="--", label=f"budget {budget}")
+    ax.set_xlabel("control interval (node 1, in climbing order)")
+    ax.set_ylabel("instructions in the interval's tick")
+    ax.set_title(f"Instructions per control interval — replayed HIL run on the Cortex-M4 "
+                 f"(QEMU -icount)\n{source}", fontsize=9)
+    ax.set_xlim(-1, max(len(iv), 1))
+    ax.set_ylim(0, 1.15 * max(float(whole.max()) if whole.size else 0.0, budget))
+    ax.legend(loc="upper right", fontsize=8)
+    for n, r in replay.items():
+        ax2.plot([t.tick for t in r.run.ticks[1:]], [t.instr for t in r.run.ticks[1:]], lw=0.5,
+                 label=f"node {n}, every tick", color="#4c72b0" if n == 1 else "#55a868")
+    ax2.plot([t.tick for t in iv], whole, "r.", ms=4, label="node 1, interval ticks")
+    ax2.axhline(budget, color="orange", ls="--")
+    ax2.set_xlabel("tick (one control period each; tick 1, the scenario's parameter set, left "
+                   "out)")
+    ax2.set_ylabel("instructions per tick")
+    ax2.set_yscale("log")
+    ax2.legend(loc="upper right", fontsize=8, ncol=3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
 
 
 def bench(out: Path, n_vectors: int = 10_000, n_intervals: int = 240, seed: int = 50,
-          profile: bool = True) -> dict[str, Any]:
+          profile: bool = True, scenario: str = "palm_trunk", height_mm: float = 1000.0,
+          run_dir: Path | None = None) -> dict[str, Any]:
     out.mkdir(parents=True, exist_ok=True)
     build_dir = tgt.build()
+    run_dir = run_dir or replay_source(out, scenario, height_mm)
+    replay = rp.replay_trace(run_dir, icount=True, image=build_dir / "replay.elf")
     core = Core()
     node = tgt.image_size(build_dir / "ringcore.elf")
     kernels = tgt.image_size(build_dir / "kernels.elf")
+    replay_img = tgt.image_size(build_dir / "replay.elf")
     m = measure(core, n_vectors, n_intervals, seed)
     run: tgt.KernelRun = m["run"]
     result: dict[str, Any] = {
         "flash_bytes": node.flash,
         "ram_bytes": node.ram,
     }
-    result.update(stack_figures(build_dir, run.summary.stack_used))
+    result.update(stack_figures(build_dir, run.summary.stack_used, replay))
     result.update(instruction_figures(m))
+    rep = replay_figures(run_dir, replay)
+    result.update(rep)
     result["budgets"] = {
         "flash_bytes": tgt.FLASH_BUDGET_BYTES, "ram_bytes": tgt.RAM_BUDGET_BYTES,
         "stack_bytes": tgt.STACK_BUDGET_BYTES,
         "interval_instructions_median": tgt.INTERVAL_BUDGET_INSTRUCTIONS,
+        "instr_per_interval_median": tgt.INTERVAL_BUDGET_INSTRUCTIONS,
     }
     result["within_budget"] = {
         "flash_bytes": node.flash <= tgt.FLASH_BUDGET_BYTES,
@@ -237,16 +323,21 @@ def bench(out: Path, n_vectors: int = 10_000, n_intervals: int = 240, seed: int 
         "stack_bytes": result["stack_bytes"] <= tgt.STACK_BUDGET_BYTES,
         "interval_instructions_median":
             result["interval_instructions_median"] <= tgt.INTERVAL_BUDGET_INSTRUCTIONS,
+        "instr_per_interval_median":
+            result["instr_per_interval_median"] <= tgt.INTERVAL_BUDGET_INSTRUCTIONS,
     }
     if profile:
         result["ik_profile_self_instructions"] = ik_profile(core)
-    result["bit_exact_host_vs_target"] = not m["mismatches"]
-    result["mismatches"] = m["mismatches"]
+    mismatches = m["mismatches"] + [str(r.mismatch) for r in replay.values() if r.mismatch]
+    result["bit_exact_host_vs_target"] = not mismatches
+    result["mismatches"] = mismatches
     result["images"] = {
         "ringcore.elf": {"flash": node.flash, "data": node.data, "bss": node.bss,
                          "stack_reserved": node.stack_reserved},
         "kernels.elf": {"flash": kernels.flash, "data": kernels.data, "bss": kernels.bss,
                         "stack_reserved": kernels.stack_reserved},
+        "replay.elf": {"flash": replay_img.flash, "data": replay_img.data, "bss": replay_img.bss,
+                       "stack_reserved": replay_img.stack_reserved},
     }
     result["instruction_counting"] = {
         "method": "qemu -icount shift=0 (1 instruction per ns) + SysTick (25 MHz) read with an "
@@ -258,7 +349,7 @@ def bench(out: Path, n_vectors: int = 10_000, n_intervals: int = 240, seed: int 
     result["toolchain"] = {"gcc": tgt.gcc_version(), "qemu": tgt.qemu_version(),
                            "machine": tgt.QEMU_MACHINE, "flags": "-mcpu=cortex-m4 -mthumb "
                            "-mfloat-abi=soft -O2 -ffunction-sections -fdata-sections"}
-    plot(m, out / "instructions_per_interval.png")
+    plot(replay, rep["replay_run"], out / "instructions_per_interval.png")
     (out / "target.json").write_text(json.dumps(result, indent=2) + "\n")
     return result
 
@@ -269,13 +360,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--vectors", type=int, default=10_000, help="vectors per kernel")
     ap.add_argument("--intervals", type=int, default=240, help="synthetic climb intervals")
     ap.add_argument("--no-profile", action="store_true", help="skip the IK trace profile")
+    ap.add_argument("--scenario", default="palm_trunk", help="climb to record and replay")
+    ap.add_argument("--height", type=float, default=1000.0, help="its height (mm)")
+    ap.add_argument("--run", type=Path, default=None,
+                    help="replay this `ringclimb sim --out` folder instead of recording one")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     missing = tgt.toolchain_missing()
     if missing:
         log.error("%s", missing)
         return 2
-    result = bench(args.out, args.vectors, args.intervals, profile=not args.no_profile)
+    result = bench(args.out, args.vectors, args.intervals, profile=not args.no_profile,
+                   scenario=args.scenario, height_mm=args.height, run_dir=args.run)
     print(json.dumps(result, indent=2))
     return 0 if result["bit_exact_host_vs_target"] else 1
 

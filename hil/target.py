@@ -11,12 +11,8 @@ The target images (``firmware/port/cortex-m4``, built by ``make firmware TARGET=
   (see ``firmware/port/cortex-m4/rc_cm4_clock.S``).
 * ``ringcore.elf`` is the node core image; its console runs on the emulator's stdin/stdout
   (:func:`run_console`).
-
-The record stream is the extension point for the replay of recorded HIL runs: a new
-:class:`Kind` with its :class:`KernelSpec` (input and output words per item) and a handler in
-``kernels_main.c`` (or a replay image reading the same format) is all a replay of per-tick node
-inputs needs; :func:`encode_records` / :func:`decode_records` and :func:`run_kernels` carry it
-unchanged.
+* ``replay.elf`` replays one node's received frames of a recorded HIL run through the node core
+  (:mod:`hil.replay`).
 
 The vector generators mirror the distributions of ``tests/test_core_*.py`` (random poses, readings
 and angles, plus the edges those tests sweep: limits, degenerate inputs, wrap-around, format
@@ -33,7 +29,7 @@ import shutil
 import subprocess
 import tempfile
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -894,12 +890,18 @@ _CI_EDGE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
 
 
 def callgraph_stack_bound(
-    obj_dir: Path, entry: str, extra_frames: dict[str, int] | None = None
+    obj_dir: Path,
+    entry: str,
+    extra_frames: dict[str, int] | None = None,
+    indirect: Sequence[str] | Mapping[str, Sequence[str]] = (),
 ) -> tuple[int, list[str]]:
     """Worst-case stack of `entry` and its callees from the -fcallgraph-info=su files: the
     largest sum of frames along any call chain (as a list of functions).  extra_frames supplies
-    functions compiled elsewhere (libgcc helpers, assembly).  Raises TargetError on an indirect
-    call, a recursion or a function without a figure below `entry`."""
+    functions compiled elsewhere (libgcc helpers, assembly); `indirect` names every function an
+    indirect call may reach (an image's HAL callbacks: the bound is the worst of them), or maps
+    the calling function's name to them ("*": any other caller).  Raises TargetError on an
+    indirect call without targets, a recursion or a function without a figure below
+    `entry`."""
     frames: dict[str, int] = {}  # "file:function" -> bytes
     calls: dict[str, set[str]] = {}
     for ci in sorted(obj_dir.rglob("*.ci")):
@@ -924,7 +926,11 @@ def callgraph_stack_bound(
 
     def worst(node: str, path: tuple[str, ...]) -> tuple[int, list[str]]:
         if node == "__indirect_call":
-            raise TargetError(f"indirect call below {caller(path)}: no static bound")
+            targets = (indirect.get(caller(path), indirect.get("*", ()))
+                       if isinstance(indirect, Mapping) else indirect)
+            if not targets:
+                raise TargetError(f"indirect call below {caller(path)}: no static bound")
+            return max((worst(t, (*path, node)) for t in targets), key=lambda r: r[0])
         if node in path:
             raise TargetError(f"recursion through {short(node)}")
         if node in memo:

@@ -3,7 +3,8 @@
 #   make firmware TARGET=cortex-m4   (= make firmware-cortex-m4)
 #       the core and the port (firmware/port/cortex-m4) with arm-none-eabi-gcc into
 #       build/cortex-m4/:  ringcore.elf (node core image: sizing, console under qemu),
-#       kernels.elf (kernel-vector test image), their .map/.lst, sizes.txt, symbols.txt, and
+#       kernels.elf (kernel-vector test image), replay.elf (a recorded HIL run's frames through
+#       the node core: hil/replay.py), their .map/.lst, sizes.txt, symbols.txt, and
 #       obj/**.su (-fstack-usage) and obj/**.ci (-fcallgraph-info=su).
 #       The build fails when the core or an image uses floating point, the heap, or any libc or
 #       libgcc symbol outside the allowed lists (firmware/port/cortex-m4/check_symbols.sh), and
@@ -59,7 +60,8 @@ CM4_COMMON_OBJ := $(addprefix $(CM4_DIR)/obj/$(CM4_PORT)/,$(addsuffix .o,$(CM4_C
 CM4_NODE_OBJ := $(CM4_CORE_OBJ) $(CM4_COMMON_OBJ) $(CM4_DIR)/obj/$(CM4_PORT)/node_main.o
 CM4_KV_OBJ   := $(CM4_CORE_OBJ) $(CM4_TEST_OBJ) $(CM4_COMMON_OBJ) \
                 $(CM4_DIR)/obj/$(CM4_PORT)/kernels_main.o
-CM4_IMAGES   := $(CM4_DIR)/ringcore.elf $(CM4_DIR)/kernels.elf
+CM4_RP_OBJ   := $(CM4_CORE_OBJ) $(CM4_COMMON_OBJ) $(CM4_DIR)/obj/$(CM4_PORT)/replay_main.o
+CM4_IMAGES   := $(CM4_DIR)/ringcore.elf $(CM4_DIR)/kernels.elf $(CM4_DIR)/replay.elf
 
 .PHONY: firmware-cortex-m4 target-if-present test-target bench-target
 
@@ -90,6 +92,12 @@ $(CM4_DIR)/obj/$(CM4_PORT)/%.o: $(CM4_PORT)/%.S $(CM4_PORT_HDR) mk/cortex-m4.mk
 $(CM4_DIR)/ringcore.elf: $(CM4_NODE_OBJ) $(CM4_PORT)/mps2-an386.ld
 	$(ARM_CC) $(CM4_LDFLAGS) $(CM4_NODE_BUDGET) -Wl,--defsym=__stack_size=$(CM4_NODE_STACK) \
 	  -Wl,-Map=$(@:.elf=.map) $(CM4_NODE_OBJ) $(CM4_LIBS) -o $@
+	$(ARM_OBJDUMP) -d $@ > $(@:.elf=.lst)
+# The replay image is not a product image: no flash budget; the node's stack reserve, so that
+# the painted high-water mark of a replay measures the node (2 KiB budget) without faulting.
+$(CM4_DIR)/replay.elf: $(CM4_RP_OBJ) $(CM4_PORT)/mps2-an386.ld
+	$(ARM_CC) $(CM4_LDFLAGS) -Wl,--defsym=__stack_size=$(CM4_NODE_STACK) \
+	  -Wl,-Map=$(@:.elf=.map) $(CM4_RP_OBJ) $(CM4_LIBS) -o $@
 	$(ARM_OBJDUMP) -d $@ > $(@:.elf=.lst)
 $(CM4_DIR)/kernels.elf: $(CM4_KV_OBJ) $(CM4_PORT)/mps2-an386.ld
 	$(ARM_CC) $(CM4_LDFLAGS) -Wl,--defsym=__stack_size=$(CM4_KV_STACK) \
@@ -125,7 +133,7 @@ test: target-if-present
 
 test-target: $(STAMP) firmware-host firmware-san target-if-present
 	$(SAN_ENV) $(PY) -m pytest -q $(PYTEST_ARGS) tests/test_target_build.py \
-	  tests/test_target_kernels.py
+	  tests/test_target_kernels.py tests/test_target_replay.py
 
 bench: bench-target
 

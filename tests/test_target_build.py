@@ -11,8 +11,6 @@ import logging
 import subprocess
 from pathlib import Path
 
-import pytest
-
 from hil import target as tgt
 from hil.core import ROOT
 
@@ -116,14 +114,9 @@ def test_stack_usage_files_and_call_graph(build_dir: Path) -> None:
         assert chain[0] == entry and 0 < bound < 4096, (entry, bound, chain)
 
 
-@pytest.mark.xfail(
-    reason="measured 2.6 KiB > the 2 KiB node stack budget (console ik: rc_guard_from_legs has a "
-    "1088 B frame); see the issue #5 report for the proposed reduction",
-    strict=False,
-)
 def test_node_stack_within_budget(build_dir: Path) -> None:
     """The painted high-water mark of the node image after console commands that run IK (with
-    the guard), the circle fit and typed poses."""
+    the guard), the circle fit and typed poses (the node's CAN path: test_target_replay.py)."""
     script = b"help\nik 0 0 450 0 0 0\nik 10 5 420 2 -3 10\nfit 150 130.5 162.25\nparams\n"
     res = tgt.run_console(script, image=build_dir / "ringcore.elf")
     assert res.returncode == 0, res.describe()

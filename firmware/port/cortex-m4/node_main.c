@@ -83,18 +83,20 @@ int main(void)
         rc_console_feed(&rc_con, rc_rx, got);
         rc_node_step(&rc_node, 0u);
     }
-    rc_text_t t;
-    rc_text_clear(&t);
-    rc_text_str(&t, "ringcore: stack_used=");
-    rc_text_int(&t, rc_cm4_stack_used());
-    rc_text_str(&t, " stack_size=");
-    rc_text_int(&t, rc_cm4_stack_size());
-    rc_text_str(&t, " frames_sent=");
-    rc_text_int(&t, rc_frames_sent);
-    rc_text_str(&t, "\n");
+    /* the end-of-run line, built in the console's reply buffer (static: a text buffer in main's
+     * frame would be on the stack under every node call and count in the high-water mark) */
+    rc_text_t *t = &rc_con.reply;
+    rc_text_clear(t);
+    rc_text_str(t, "ringcore: stack_used=");
+    rc_text_int(t, rc_cm4_stack_used());
+    rc_text_str(t, " stack_size=");
+    rc_text_int(t, rc_cm4_stack_size());
+    rc_text_str(t, " frames_sent=");
+    rc_text_int(t, rc_frames_sent);
+    rc_text_str(t, "\n");
     int32_t err = rc_sh_open(":tt", 8u); /* "a": the emulator's stderr */
     if (err >= 0) {
-        (void)rc_sh_write(err, t.data, (uint32_t)t.len);
+        (void)rc_sh_write(err, t->data, (uint32_t)t->len);
     }
     return 0;
 }

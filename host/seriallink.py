@@ -163,6 +163,8 @@ class SerialLink(Link):
     def _param_error(node: int, param: int | str, reply: str) -> ParamError:
         if reply.startswith("err unknown_parameter"):
             status = ParamStatus.UNKNOWN_ID
+        elif reply.startswith("err refused_unclamped"):
+            status = ParamStatus.REFUSED_UNCLAMPED
         elif reply.startswith("err refused"):
             status = ParamStatus.REFUSED_MOVING
         elif reply.startswith("err store_failed"):

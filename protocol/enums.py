@@ -84,6 +84,7 @@ class ParamStatus(enum.IntEnum):
     REFUSED_MOVING = 4
     BAD_OP = 5
     STORE_FAILED = 6
+    REFUSED_UNCLAMPED = 7
 
 
 class RejectReason(enum.IntEnum):
@@ -118,6 +119,7 @@ class FaultCode(enum.IntEnum):
     SIM_TIMEOUT = 17
     ESTOP = 18
     WATCHDOG = 19
+    PARAM_LOST = 20
 
 
 class FaultBit(enum.IntFlag):

@@ -1,14 +1,20 @@
-"""Shared fixtures: the firmware core (sanitizer build under `make test`) and the robot."""
+"""Shared fixtures: the firmware core (sanitizer build under `make test`), the robot, and clamp
+switch inputs for nodes running without a plant."""
 
 from __future__ import annotations
 
 import os
+import time
+from collections.abc import Callable
 from pathlib import Path
 
+import can
 import pytest
 
 from hil.core import ROOT, Core
 from hil.robot import DEFAULT_ROBOT, Robot
+from protocol.db import database
+from protocol.enums import ClampState
 
 # `make test` preloads the AddressSanitizer runtime so this Python process can load the sanitizer
 # build of the core.  It has done its work once the process runs; child processes (the cantools
@@ -59,3 +65,38 @@ def build_dir() -> Path:
 
     require_target()
     return tgt.build()
+
+
+ClampInputs = Callable[[can.BusABC, dict[int, bool]], None]
+
+
+def _clamp_inputs(bus: can.BusABC, closed: dict[int, bool]) -> None:
+    """Tell nodes their clamp switches as the plant's SimClampIn frames would (closed: closed
+    switch and all pads in contact; else the open switch), then wait until each of those nodes
+    has sent two ClampState frames saying so: the other node then holds a fresh one."""
+    db = database()
+    while bus.recv(0.0) is not None:
+        pass  # what was queued before describes the old state
+    want: dict[int, int] = {}
+    for n, shut in closed.items():
+        msg = db.get_message_by_name(f"SimClampIn_N{n}")
+        data = msg.encode({"PadContact": 7 if shut else 0, "ClosedSw": int(shut),
+                           "OpenSw": int(not shut), "TickLow": 0})
+        bus.send(can.Message(arbitration_id=msg.frame_id, data=data, is_extended_id=False))
+        want[db.get_message_by_name(f"ClampState_N{n}").frame_id] = (
+            ClampState.CLOSED_CONFIRMED if shut else ClampState.OPEN)
+    seen = dict.fromkeys(want, 0)
+    deadline = time.monotonic() + 10.0
+    while min(seen.values()) < 2:
+        assert time.monotonic() < deadline, f"no ClampState confirms {closed}"
+        m = bus.recv(0.2)
+        if m is not None and m.arbitration_id in want:
+            state = db.decode_message(m.arbitration_id, bytes(m.data), decode_choices=False)
+            if state["State"] == want[m.arbitration_id]:
+                seen[m.arbitration_id] += 1
+    time.sleep(0.05)  # the other node has read the last one too
+
+
+@pytest.fixture
+def clamp_inputs() -> ClampInputs:
+    return _clamp_inputs

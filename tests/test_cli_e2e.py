@@ -11,13 +11,15 @@ import socket
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
+import can
 import pytest
 
 from hil.core import ROOT
+from host.canlink import open_bus
 
 PY = sys.executable
 BUS = "vcan0"
@@ -82,10 +84,19 @@ def setup(tmp_path: Path, ringfw: Path) -> Iterator[Setup]:
         hub.wait(10)
 
 
-def test_status_param_and_motion_from_the_cli(setup: Setup) -> None:
+def test_status_param_and_motion_from_the_cli(
+    setup: Setup, clamp_inputs: Callable[[can.BusABC, dict[int, bool]], None]
+) -> None:
     out = setup.cli("status")
     assert out.returncode == 0, out.stderr
     assert "node 1" in out.stdout and "GAIT_MASTER" in out.stdout and "node 2" in out.stdout
+    out = setup.cli("param", "set", "--node", "2", "step_um", "41000")
+    assert out.returncode == 1 and "REFUSED_UNCLAMPED" in out.stderr, out  # no clamp confirmed
+    bus = open_bus("socketcand", host="127.0.0.1", port=setup.port)
+    try:
+        clamp_inputs(bus, {1: True, 2: True})  # as the plant would say
+    finally:
+        bus.shutdown()
     out = setup.cli("param", "set", "--node", "2", "step_um", "41000")
     assert out.returncode == 0, out.stderr
     out = setup.cli("param", "get", "--node", "2", "step_um")
@@ -94,14 +105,16 @@ def test_status_param_and_motion_from_the_cli(setup: Setup) -> None:
     assert out.returncode == 1 and "OUT_OF_RANGE" in out.stderr, out
     out = setup.cli("climb", "300")
     assert out.returncode == 0, out.stderr
-    # without a plant no clamp is ever confirmed: the gait refuses to release anything and
-    # faults within the peer timeout, so a second climb finds it busy or faulted
+    # without a plant ring A never reports open after its release: the gait faults within the
+    # clamp timeout, so a second climb finds it busy or faulted
     out = setup.cli("climb", "300")
     assert out.returncode == 1 and ("BUSY" in out.stderr or "FAULT_ACTIVE" in out.stderr), out
-    time.sleep(0.6)
-    out = setup.cli("status")
-    # faults 1 = PEER_TIMEOUT
-    assert "node 1, state FAULT" in out.stdout and "faults 1," in out.stdout, out.stdout
+    deadline = time.monotonic() + 10.0
+    while "node 1, state FAULT" not in (out := setup.cli("status")).stdout:
+        assert time.monotonic() < deadline, out.stdout
+        time.sleep(0.2)
+    # faults 4 = CLAMP
+    assert "faults 4," in out.stdout, out.stdout
     out = setup.cli("resume")
     assert out.returncode == 0, out.stderr
     out = setup.cli("stop")

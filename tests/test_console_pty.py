@@ -1,5 +1,5 @@
 """The firmware's console on a pseudo-terminal, opened with pyserial like any serial port, and its
-machine mode (CRC-16/IBM-3740 on every line); parameter files."""
+machine mode (CRC-16/IBM-3740 on every line); the parameter store and text import/export."""
 
 from __future__ import annotations
 
@@ -11,6 +11,8 @@ from pathlib import Path
 import pytest
 import serial
 from crc import Calculator, Crc16
+
+from host.params import nv_read_store
 
 CRC16 = Calculator(Crc16.IBM_3740)
 
@@ -126,14 +128,33 @@ def run(ringfw: Path, *args: str, stdin: bytes = b"") -> subprocess.CompletedPro
     return subprocess.run([str(ringfw), *args], input=stdin, capture_output=True, timeout=20)
 
 
-def test_params_file_round_trip(ringfw: Path, tmp_path: Path) -> None:
+def test_params_store_round_trip(ringfw: Path, tmp_path: Path) -> None:
     f = tmp_path / "node1.params"
     out = run(ringfw, "--console", "stdio", "--params", str(f), stdin=b"set step_um 45000\n")
     assert out.returncode == 0 and out.stdout.startswith(b"ok step_um=45000"), out
-    assert "step_um=45000" in f.read_text()
+    stored = nv_read_store(f.read_bytes())
+    assert stored is not None and stored["step_um"] == 45000
     assert not (tmp_path / "node1.params.tmp").exists()
-    out = run(ringfw, "--console", "stdio", "--params", str(f), stdin=b"get step_um\n")
+    out = run(ringfw, "--console", "stdio", "--params", str(f), stdin=b"get step_um\nstatus\n")
     assert out.stdout.startswith(b"ok step_um=45000")
+    assert b" params=stored " in out.stdout and b"faults=0x00000000" in out.stdout
+
+
+def test_params_import_and_export(ringfw: Path, tmp_path: Path) -> None:
+    text = tmp_path / "in.txt"
+    text.write_text("# a comment\nstep_um = 41000\nheartbeat_ms=90\n")
+    f = tmp_path / "node1.params"
+    out = run(ringfw, "--params", str(f), "--params-import", str(text),
+              "--params-export", str(tmp_path / "out.txt"))
+    assert out.returncode == 0, out.stderr
+    exported = (tmp_path / "out.txt").read_text()
+    assert "step_um=41000\n" in exported and "heartbeat_ms=90\n" in exported
+    stored = nv_read_store(f.read_bytes())
+    assert stored is not None and stored["step_um"] == 41000 and stored["heartbeat_ms"] == 90
+    # the exported text imports again (a user edits it)
+    out = run(ringfw, "--console", "stdio", "--params-import", str(tmp_path / "out.txt"),
+              stdin=b"get heartbeat_ms\n")
+    assert out.stdout.startswith(b"ok heartbeat_ms=90")
 
 
 @pytest.mark.parametrize(
@@ -147,14 +168,25 @@ def test_params_file_round_trip(ringfw: Path, tmp_path: Path) -> None:
         ("step_um=" + "9" * 400 + "\n", "line too long"),
     ],
 )
-def test_broken_params_files_are_refused(
+def test_broken_params_text_is_refused(
     ringfw: Path, tmp_path: Path, content: str, message: str
 ) -> None:
-    f = tmp_path / "bad.params"
+    f = tmp_path / "bad.txt"
     f.write_text(content)
-    out = run(ringfw, "--console", "stdio", "--params", str(f))
+    out = run(ringfw, "--console", "stdio", "--params", str(tmp_path / "s.params"),
+              "--params-import", str(f))
     assert out.returncode == 2
     assert message in out.stderr.decode(), out.stderr
+    assert nv_read_store((tmp_path / "s.params").read_bytes()) is None  # nothing stored
+
+
+def test_a_text_file_given_as_the_store_is_refused_unchanged(ringfw: Path, tmp_path: Path) -> None:
+    f = tmp_path / "node1.params"
+    f.write_text("step_um=45000\n")
+    out = run(ringfw, "--console", "stdio", "--params", str(f))
+    assert out.returncode == 2
+    assert "looks like a name=value text file: load it with --params-import" in out.stderr.decode()
+    assert f.read_text() == "step_um=45000\n"
 
 
 @pytest.mark.parametrize(

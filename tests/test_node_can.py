@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import subprocess
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,9 +20,10 @@ from host.link import CommandRefusedError, Link, ParamError
 from host.seriallink import SerialLink
 from protocol.db import database
 from protocol.e2e import protect
-from protocol.enums import AckResult, NodeState, Role
+from protocol.enums import AckResult, NodeState, ParamStatus, Role
 
 BUS = "ringclimb"
+ClampInputs = Callable[[can.BusABC, dict[int, bool]], None]  # the conftest fixture
 
 
 @dataclass
@@ -120,8 +121,22 @@ def test_commands_over_can(rig: Rig) -> None:
     assert link.command(1, "RESUME").state == NodeState.IDLE
 
 
-def test_parameters_over_can(rig: Rig) -> None:
+def heard(bus: can.BusABC, heartbeat_id: int, state: NodeState) -> None:
+    """Wait for a heartbeat with that state (the other node receives it at the same time)."""
+    while bus.recv(0.0) is not None:
+        pass
+    deadline = time.monotonic() + 5.0
+    while True:
+        assert time.monotonic() < deadline, f"no heartbeat 0x{heartbeat_id:X} in {state.name}"
+        m = bus.recv(0.2)
+        if m is not None and m.arbitration_id == heartbeat_id and m.data[0] == state:
+            time.sleep(0.05)
+            return
+
+
+def test_parameters_over_can(rig: Rig, clamp_inputs: ClampInputs) -> None:
     link = rig.link
+    clamp_inputs(rig.raw, {1: True, 2: True})
     assert link.param_get(1, "step_um") == 30000
     assert link.param_set(2, "step_um", 42000) == 42000
     assert link.param_get(2, "step_um") == 42000
@@ -131,10 +146,53 @@ def test_parameters_over_can(rig: Rig) -> None:
     with pytest.raises(ParamError):
         link.param_get(1, 999)
     link.command(1, "CLIMB", 100)
-    with pytest.raises(ParamError):
+    with pytest.raises(ParamError) as e:
         link.param_set(1, "step_um", 40000)  # refused while moving
+    assert e.value.status == ParamStatus.REFUSED_MOVING
     assert link.param_get(1, "step_um") == 30000
     link.command(1, "STOP")
+
+
+def test_parameter_writes_need_the_robot_idle_with_both_rings_clamped(
+    rig: Rig, clamp_inputs: ClampInputs
+) -> None:
+    link = rig.link
+    # both nodes idle, but no clamp confirmed yet (and the nodes hear each other)
+    for n in (1, 2):
+        with pytest.raises(ParamError) as e:
+            link.param_set(n, "heartbeat_ms", 90)
+        assert e.value.status == ParamStatus.REFUSED_UNCLAMPED
+    clamp_inputs(rig.raw, {1: True, 2: True})
+    assert link.param_set(1, "heartbeat_ms", 90) == 90
+    assert link.param_set(2, "heartbeat_ms", 90) == 90
+    # ring B opens: neither node accepts a write, and nothing changes
+    clamp_inputs(rig.raw, {2: False})
+    for n in (1, 2):
+        with pytest.raises(ParamError) as e:
+            link.param_set(n, "heartbeat_ms", 80)
+        assert e.value.status == ParamStatus.REFUSED_UNCLAMPED
+        assert link.param_get(n, "heartbeat_ms") == 90
+    clamp_inputs(rig.raw, {2: True})
+    assert link.param_set(2, "heartbeat_ms", 80) == 80
+    # node 1 e-stopped: the robot is not idle, for node 2 either
+    link.command(1, "ESTOP")
+    heard(rig.raw, 0x81, NodeState.ESTOP)  # node 2 has node 1's heartbeat
+    for n in (1, 2):
+        with pytest.raises(ParamError) as e:
+            link.param_set(n, "heartbeat_ms", 70)
+        assert e.value.status == ParamStatus.REFUSED_MOVING
+    link.command(1, "RESUME")
+    heard(rig.raw, 0x81, NodeState.IDLE)
+    assert link.param_set(2, "heartbeat_ms", 70) == 70
+    # the console says the same
+    serial_link = SerialLink(rig.consoles)
+    try:
+        clamp_inputs(rig.raw, {1: False})
+        with pytest.raises(ParamError) as e:
+            serial_link.param_set(1, "heartbeat_ms", 60)
+        assert e.value.status == ParamStatus.REFUSED_UNCLAMPED
+    finally:
+        serial_link.close()
 
 
 def send_raw(bus: can.BusABC, frame_id: int, data: bytes) -> None:
@@ -256,13 +314,15 @@ def test_sim_clock_answers_each_tick(ringfw: Path) -> None:
 
 
 @pytest.mark.parametrize("transport", ["can", "serial"])
-def test_one_interface_for_both_transports(rig: Rig, transport: str) -> None:
+def test_one_interface_for_both_transports(rig: Rig, transport: str,
+                                           clamp_inputs: ClampInputs) -> None:
     """The same calls drive the nodes over CAN and over their consoles."""
     link: Link = rig.link if transport == "can" else SerialLink(rig.consoles)
     try:
         st = link.status(1)
         assert st.node == 1 and st.role == Role.GAIT_MASTER and st.state == NodeState.IDLE
         assert link.status(2).role == Role.FOLLOWER
+        clamp_inputs(rig.raw, {1: True, 2: True})
         assert link.param_set(1, "step_um", 25000) == 25000
         assert link.param_get(1, "step_um") == 25000
         with pytest.raises(ParamError):

@@ -848,7 +848,7 @@ bool ringclimb_fault_report_n1_active_is_in_range(uint8_t value)
 
 bool ringclimb_fault_report_n1_code_is_in_range(uint8_t value)
 {
-    return (value <= 19u);
+    return (value <= 20u);
 }
 
 bool ringclimb_fault_report_n1_count_is_in_range(uint16_t value)
@@ -938,7 +938,7 @@ bool ringclimb_fault_report_n2_active_is_in_range(uint8_t value)
 
 bool ringclimb_fault_report_n2_code_is_in_range(uint8_t value)
 {
-    return (value <= 19u);
+    return (value <= 20u);
 }
 
 bool ringclimb_fault_report_n2_count_is_in_range(uint16_t value)
@@ -1122,7 +1122,7 @@ bool ringclimb_param_reply_n1_op_is_in_range(uint8_t value)
 
 bool ringclimb_param_reply_n1_status_is_in_range(uint8_t value)
 {
-    return (value <= 6u);
+    return (value <= 7u);
 }
 
 bool ringclimb_param_reply_n1_param_id_is_in_range(uint16_t value)
@@ -1214,7 +1214,7 @@ bool ringclimb_param_reply_n2_op_is_in_range(uint8_t value)
 
 bool ringclimb_param_reply_n2_status_is_in_range(uint8_t value)
 {
-    return (value <= 6u);
+    return (value <= 7u);
 }
 
 bool ringclimb_param_reply_n2_param_id_is_in_range(uint16_t value)

@@ -275,6 +275,7 @@ extern "C" {
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_SIM_TIMEOUT_CHOICE (17u)
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_ESTOP_CHOICE (18u)
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_WATCHDOG_CHOICE (19u)
+#define RINGCLIMB_FAULT_REPORT_N1_CODE_PARAM_LOST_CHOICE (20u)
 
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_NONE_CHOICE (0u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_PEER_TIMEOUT_CHOICE (1u)
@@ -296,6 +297,7 @@ extern "C" {
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_SIM_TIMEOUT_CHOICE (17u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_ESTOP_CHOICE (18u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_WATCHDOG_CHOICE (19u)
+#define RINGCLIMB_FAULT_REPORT_N2_CODE_PARAM_LOST_CHOICE (20u)
 
 #define RINGCLIMB_PARAM_REQUEST_OP_GET_CHOICE (0u)
 #define RINGCLIMB_PARAM_REQUEST_OP_SET_CHOICE (1u)
@@ -312,6 +314,7 @@ extern "C" {
 #define RINGCLIMB_PARAM_REPLY_N1_STATUS_REFUSED_MOVING_CHOICE (4u)
 #define RINGCLIMB_PARAM_REPLY_N1_STATUS_BAD_OP_CHOICE (5u)
 #define RINGCLIMB_PARAM_REPLY_N1_STATUS_STORE_FAILED_CHOICE (6u)
+#define RINGCLIMB_PARAM_REPLY_N1_STATUS_REFUSED_UNCLAMPED_CHOICE (7u)
 
 #define RINGCLIMB_PARAM_REPLY_N2_OP_GET_CHOICE (0u)
 #define RINGCLIMB_PARAM_REPLY_N2_OP_SET_CHOICE (1u)
@@ -324,6 +327,7 @@ extern "C" {
 #define RINGCLIMB_PARAM_REPLY_N2_STATUS_REFUSED_MOVING_CHOICE (4u)
 #define RINGCLIMB_PARAM_REPLY_N2_STATUS_BAD_OP_CHOICE (5u)
 #define RINGCLIMB_PARAM_REPLY_N2_STATUS_STORE_FAILED_CHOICE (6u)
+#define RINGCLIMB_PARAM_REPLY_N2_STATUS_REFUSED_UNCLAMPED_CHOICE (7u)
 
 #define RINGCLIMB_HEARTBEAT_N1_STATE_BOOT_CHOICE (0u)
 #define RINGCLIMB_HEARTBEAT_N1_STATE_IDLE_CHOICE (1u)
@@ -1253,9 +1257,9 @@ struct ringclimb_fault_report_n1_t {
     uint8_t active;
 
     /**
-     * Fault code.
+     * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error).
      *
-     * Range: 0..19 (0..19 -)
+     * Range: 0..20 (0..20 -)
      * Scale: 1
      * Offset: 0
      */
@@ -1307,9 +1311,9 @@ struct ringclimb_fault_report_n2_t {
     uint8_t active;
 
     /**
-     * Fault code.
+     * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error).
      *
-     * Range: 0..19 (0..19 -)
+     * Range: 0..20 (0..20 -)
      * Scale: 1
      * Offset: 0
      */
@@ -1415,9 +1419,9 @@ struct ringclimb_param_reply_n1_t {
     uint8_t op;
 
     /**
-     * Result.
+     * Result. A SET is accepted only while the robot is idle with both rings clamped: REFUSED_MOVING = a node is not idle (moving, stopped, e-stopped or in fault), REFUSED_UNCLAMPED = a ring is not confirmed clamped; STORE_FAILED = not stored, nothing changed.
      *
-     * Range: 0..6 (0..6 -)
+     * Range: 0..7 (0..7 -)
      * Scale: 1
      * Offset: 0
      */
@@ -1469,9 +1473,9 @@ struct ringclimb_param_reply_n2_t {
     uint8_t op;
 
     /**
-     * Result.
+     * Result. A SET is accepted only while the robot is idle with both rings clamped: REFUSED_MOVING = a node is not idle (moving, stopped, e-stopped or in fault), REFUSED_UNCLAMPED = a ring is not confirmed clamped; STORE_FAILED = not stored, nothing changed.
      *
-     * Range: 0..6 (0..6 -)
+     * Range: 0..7 (0..7 -)
      * Scale: 1
      * Offset: 0
      */

@@ -246,6 +246,13 @@ static void rc_cmd_status(rc_console_t *con, int argc, char **argv, rc_text_t *r
     rc_text_int(reply, n->tx_frames);
     rc_text_str(reply, " console_rejected=");
     rc_text_int(reply, con->lines_rejected);
+    static const char *const nv[] = {"none", "stored", "blank", "lost"};
+    rc_text_str(reply, " params=");
+    rc_text_str(reply, nv[n->nv_state & 3u]);
+    if ((n->faults & RC_FAULT_PARAM) != 0u) {
+        rc_text_str(reply, " fault=param_lost banks=0x");
+        rc_text_hex(reply, n->nv_detail, 4u);
+    }
     if (n->id == 1u) {
         rc_text_str(reply, " gait=");
         rc_text_str(reply, rc_gait_state_name(n->gait.state));
@@ -325,12 +332,16 @@ static void rc_cmd_set(rc_console_t *con, int argc, char **argv, rc_text_t *repl
         rc_text_str(reply, "' (an integer in the unit of the name)");
         return;
     }
-    switch (rc_node_param_set(con->node, index, (int32_t)v)) {
+    rc_param_status_t st = rc_node_param_set(con->node, index, (int32_t)v);
+    switch (st) {
     case RC_PST_OK:
         rc_param_line(reply, d, con->node->params.v[index]);
         return;
     case RC_PST_REFUSED_MOVING:
-        rc_text_str(reply, "err refused: the robot is moving (stop first)");
+    case RC_PST_REFUSED_UNCLAMPED:
+        rc_text_str(reply, st == RC_PST_REFUSED_MOVING ? "err refused_not_idle"
+                                                      : "err refused_unclamped");
+        rc_text_str(reply, ": set only while idle with both rings clamped");
         return;
     case RC_PST_STORE_FAILED:
         rc_text_str(reply, "err store_failed: parameter not changed");

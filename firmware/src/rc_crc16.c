@@ -1,9 +1,8 @@
-/* ringclimb firmware core — CRC-16/IBM-3740 (see rc_crc16.h). Bitwise: a console line is short. */
+/* ringclimb firmware core — CRC-16/IBM-3740 (see rc_crc16.h). Bitwise: the messages are short. */
 #include "rc_crc16.h"
 
-uint16_t rc_crc16(const uint8_t *data, size_t len)
+uint16_t rc_crc16_update(uint16_t crc, const uint8_t *data, size_t len)
 {
-    uint16_t crc = 0xFFFFu;
     for (size_t i = 0; i < len; ++i) {
         crc = (uint16_t)(crc ^ (uint16_t)((uint16_t)data[i] << 8));
         for (int b = 0; b < 8; ++b) {
@@ -15,4 +14,9 @@ uint16_t rc_crc16(const uint8_t *data, size_t len)
         }
     }
     return crc;
+}
+
+uint16_t rc_crc16(const uint8_t *data, size_t len)
+{
+    return rc_crc16_update(RC_CRC16_INIT, data, len);
 }

@@ -58,6 +58,40 @@ int rc_node_load_params(rc_node_t *node, const rc_params_t *params)
     return RC_OK;
 }
 
+static void rc_node_send_nv_fault(rc_node_t *node)
+{
+    struct ringclimb_fault_report_n1_t m = {0};
+    uint8_t buf[8];
+    uint32_t sent = node->tx_frames;
+    m.node = node->id;
+    m.active = (node->faults & RC_FAULT_PARAM) != 0u ? 1u : 0u;
+    m.code = (uint8_t)RINGCLIMB_FAULT_REPORT_N1_CODE_PARAM_LOST_CHOICE;
+    m.count = 1u;
+    m.detail = (int32_t)node->nv_detail;
+    rc_node_send(node, RC_NODE_ID(RINGCLIMB_FAULT_REPORT_N1_FRAME_ID, node->id), buf,
+                 ringclimb_fault_report_n1_pack(buf, &m, sizeof buf));
+    node->nv_report_pending = node->tx_frames == sent; /* no bus yet: again with the heartbeat */
+}
+
+void rc_node_nv_boot(rc_node_t *node, rc_node_nv_t state, uint16_t detail)
+{
+    node->nv_state = (uint8_t)state;
+    node->nv_detail = detail;
+    if (state == RC_NODE_NV_LOST) {
+        node->faults |= RC_FAULT_PARAM;
+        node->nv_report_pending = true;
+    }
+}
+
+/* RESUME acknowledges a PARAM_LOST fault (reported as cleared). */
+static void rc_node_clear_nv_fault(rc_node_t *node)
+{
+    if ((node->faults & RC_FAULT_PARAM) != 0u) {
+        node->faults &= ~(uint32_t)RC_FAULT_PARAM;
+        node->nv_report_pending = true;
+    }
+}
+
 int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *hal)
 {
     if (node == NULL || (id != 1u && id != 2u)) {
@@ -99,6 +133,13 @@ int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *ha
     node->last_result = RC_RES_OK;
     node->last_detail = 0;
     rc_e2e_tx_init(&node->tx_ack);
+    node->nv_state = (uint8_t)RC_NODE_NV_NONE;
+    node->nv_detail = 0;
+    node->nv_report_pending = false;
+    node->peer_heard = false;
+    node->peer_state = (uint8_t)RC_ST_BOOT;
+    node->peer_state_ms = 0;
+    node->released_once = false;
     return RC_OK;
 }
 
@@ -200,7 +241,8 @@ rc_result_t rc_node_command(rc_node_t *node, rc_cmd_t cmd, int32_t arg_mm, uint1
             *detail = (uint16_t)RC_CLIMB_MAX_MM;
             return RC_RES_BAD_ARG;
         }
-        if (node->estop || node->state == RC_ST_FAULT) {
+        if (node->estop || node->state == RC_ST_FAULT || (node->faults & RC_FAULT_PARAM) != 0u) {
+            *detail = (uint16_t)(node->faults & 0xFFFFu);
             return RC_RES_FAULT_ACTIVE;
         }
         if (rc_node_is_moving(node) || node->pending_cmd != RC_CMD_NONE) {
@@ -231,8 +273,13 @@ rc_result_t rc_node_command(rc_node_t *node, rc_cmd_t cmd, int32_t arg_mm, uint1
     case RC_CMD_RESUME:
         if (!node->estop && node->state != RC_ST_FAULT && node->state != RC_ST_STOPPED) {
             /* nothing to resume: idle stays idle; a moving robot is not interrupted */
-            return rc_node_is_moving(node) ? RC_RES_REFUSED_STATE : RC_RES_OK;
+            if (rc_node_is_moving(node)) {
+                return RC_RES_REFUSED_STATE;
+            }
+            rc_node_clear_nv_fault(node);
+            return RC_RES_OK;
         }
+        rc_node_clear_nv_fault(node);
         node->estop = false;
         node->faults = 0;
         node->pending_cmd = RC_CMD_NONE;
@@ -241,6 +288,7 @@ rc_result_t rc_node_command(rc_node_t *node, rc_cmd_t cmd, int32_t arg_mm, uint1
         return RC_RES_OK;
     case RC_CMD_REPORT:
         node->heartbeat_due = true;
+        node->nv_report_pending = node->nv_report_pending || (node->faults & RC_FAULT_PARAM) != 0u;
         return RC_RES_OK;
     default:
         return RC_RES_UNKNOWN_COMMAND;
@@ -256,13 +304,42 @@ rc_param_status_t rc_node_param_get(const rc_node_t *node, int index, int32_t *v
     return RC_PST_OK;
 }
 
+/* The parameter write rule: the robot idle with both rings clamped.
+ *  - idle: this node IDLE with no command pending, and the other node's latest heartbeat
+ *    (fresh: within peer_timeout_ms + heartbeat_ms) says IDLE;
+ *  - own ring clamped: the clamp output not released and the clamp confirmed closed (closed
+ *    switch and every pad in contact);
+ *  - other ring clamped: its latest ClampState (E2E checked, fresh) says CLOSED_CONFIRMED.
+ * Power-up: until the first clamp reading, the first ClampState and the first heartbeat of the
+ * other node, with the own clamp never released since power-up, nothing can have opened a ring
+ * (the presses are spring-applied, power-released) and both rings are taken as clamped. */
+static rc_param_status_t rc_node_param_write_allowed(const rc_node_t *node)
+{
+    uint32_t timeout = (uint32_t)node->params.v[RC_P_PEER_TIMEOUT_MS];
+    bool power_up = !node->peer_heard && !node->io.peer_clamp_seen &&
+                    node->clamp == RC_CLAMP_UNKNOWN && !node->released_once;
+    bool peer_idle = node->peer_heard &&
+                     node->now_ms - node->peer_state_ms <=
+                         timeout + (uint32_t)node->params.v[RC_P_HEARTBEAT_MS] &&
+                     node->peer_state == (uint8_t)RC_ST_IDLE;
+    if (node->state != RC_ST_IDLE || node->pending_cmd != RC_CMD_NONE ||
+        (!power_up && !peer_idle)) {
+        return RC_PST_REFUSED_MOVING;
+    }
+    bool own = !node->io.release && node->clamp == RC_CLAMP_CLOSED_CONFIRMED;
+    bool other = node->io.peer_clamp_seen && node->now_ms - node->io.peer_clamp_ms <= timeout &&
+                 node->io.peer_clamp == RC_CLAMP_CLOSED_CONFIRMED;
+    return power_up || (own && other) ? RC_PST_OK : RC_PST_REFUSED_UNCLAMPED;
+}
+
 rc_param_status_t rc_node_param_set(rc_node_t *node, int index, int32_t value)
 {
     if (rc_param_def(index) == NULL) {
         return RC_PST_UNKNOWN_ID;
     }
-    if (rc_node_is_moving(node)) {
-        return RC_PST_REFUSED_MOVING;
+    rc_param_status_t allowed = rc_node_param_write_allowed(node);
+    if (allowed != RC_PST_OK) {
+        return allowed;
     }
     rc_params_t trial = node->params;
     if (rc_params_set(&trial, index, value) != RC_OK) {
@@ -275,6 +352,9 @@ rc_param_status_t rc_node_param_set(rc_node_t *node, int index, int32_t value)
     if (node->hal != NULL && node->hal->params_store != NULL &&
         node->hal->params_store(node->hal->ctx, &trial) != 0) {
         return RC_PST_STORE_FAILED; /* nothing changed: the stored set is still the old one */
+    }
+    if (node->nv_state != (uint8_t)RC_NODE_NV_NONE) {
+        node->nv_state = (uint8_t)RC_NODE_NV_STORED;
     }
     node->params = trial;
     node->robot = robot;
@@ -377,11 +457,11 @@ static void rc_node_rx_param(rc_node_t *node, uint32_t can_id, const uint8_t *da
         st = RC_PST_BAD_OP;
     }
     if (st == RC_PST_UNKNOWN_ID || st == RC_PST_OUT_OF_RANGE || st == RC_PST_BAD_OP ||
-        st == RC_PST_REFUSED_MOVING) {
+        st == RC_PST_REFUSED_MOVING || st == RC_PST_REFUSED_UNCLAMPED) {
         rc_node_reject(node, can_id,
                        st == RC_PST_UNKNOWN_ID ? RC_REJ_UNKNOWN_ID
-                       : st == RC_PST_REFUSED_MOVING ? RC_REJ_STATE
-                                                      : RC_REJ_RANGE);
+                       : st == RC_PST_OUT_OF_RANGE || st == RC_PST_BAD_OP ? RC_REJ_RANGE
+                                                                         : RC_REJ_STATE);
     }
     rc_node_send_param_reply(node, req.seq, req.op, st, pid, value);
 }
@@ -394,6 +474,9 @@ static void rc_node_periodic(rc_node_t *node)
         node->last_heartbeat_ms = node->now_ms;
         rc_node_send_heartbeat(node);
         rc_node_send_status(node);
+        if (node->nv_report_pending) {
+            rc_node_send_nv_fault(node);
+        }
     }
 }
 
@@ -411,6 +494,7 @@ static void rc_node_rx_tick(rc_node_t *node, uint32_t can_id, const uint8_t *dat
     node->sim_tick = tick.tick;
     node->now_ms = tick.time_us / 1000u;
     rc_ring_control(node);
+    node->released_once = node->released_once || node->io.release;
     rc_node_periodic(node);
     struct ringclimb_sim_step_done_n1_t done = {0};
     uint8_t buf[8];
@@ -459,6 +543,15 @@ void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t l
         rc_node_rx_tick(node, can_id, data, len);
     } else if (can_id == RC_NODE_ID(RINGCLIMB_SIM_CLAMP_IN_N1_FRAME_ID, node->id)) {
         rc_node_rx_clamp_in(node, can_id, data, len);
+    } else if (can_id == RC_NODE_ID(RINGCLIMB_HEARTBEAT_N1_FRAME_ID, 3u - node->id)) {
+        /* the other node's state (signal State, bits 0-7) for the parameter write rule */
+        if (len != RINGCLIMB_HEARTBEAT_N1_LENGTH) {
+            rc_node_reject(node, can_id, RC_REJ_LENGTH);
+            return;
+        }
+        node->peer_heard = true;
+        node->peer_state = data[0];
+        node->peer_state_ms = node->now_ms;
     } else {
         (void)rc_ring_rx(node, can_id, data, len);
     }
@@ -474,6 +567,7 @@ void rc_node_step(rc_node_t *node, uint32_t now_ms)
     if (now_ms - node->io.last_control_ms >= (uint32_t)node->params.v[RC_P_CONTROL_PERIOD_MS]) {
         node->io.last_control_ms = now_ms;
         rc_ring_control(node);
+        node->released_once = node->released_once || node->io.release;
     }
     rc_node_periodic(node);
 }

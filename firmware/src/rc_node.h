@@ -131,12 +131,34 @@ typedef struct {
     rc_result_t last_result;
     uint16_t last_detail;
     rc_e2e_tx_t tx_ack;
+    /* non-volatile parameters: what boot found, and the PARAM_LOST fault report to send */
+    uint8_t nv_state;         /* rc_node_nv_t */
+    uint16_t nv_detail;       /* bank 0 status | bank 1 status << 8 (rc_nv_bank_t) */
+    bool nv_report_pending;
+    /* the parameter write rule: the other node's state, and whether anything moved a clamp */
+    bool peer_heard;          /* a heartbeat of the other node was received */
+    uint8_t peer_state;
+    uint32_t peer_state_ms;
+    bool released_once;       /* own clamp output released since power-up */
 } rc_node_t;
+
+/* What the non-volatile parameter storage gave at boot. */
+typedef enum {
+    RC_NODE_NV_NONE = 0,   /* no storage */
+    RC_NODE_NV_STORED = 1, /* a stored set is in use */
+    RC_NODE_NV_BLANK = 2,  /* storage never written: defaults */
+    RC_NODE_NV_LOST = 3,   /* no valid set: defaults, fault PARAM_LOST raised */
+} rc_node_nv_t;
 
 int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *hal);
 
 /* Replace the parameter set (validated; applied to the robot). */
 int rc_node_load_params(rc_node_t *node, const rc_params_t *params);
+
+/* Record what boot found in the storage (state, bank statuses as in the FaultReport detail).
+ * RC_NODE_NV_LOST raises the PARAM fault (Heartbeat bit, FaultReport PARAM_LOST, console
+ * `status`); motion commands are then refused with FAULT_ACTIVE until RESUME clears it. */
+void rc_node_nv_boot(rc_node_t *node, rc_node_nv_t state, uint16_t detail);
 
 void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len);
 
@@ -156,7 +178,8 @@ void rc_node_step(rc_node_t *node, uint32_t now_ms);
 /* A host command from any transport; *detail gets a result detail (0 if none). */
 rc_result_t rc_node_command(rc_node_t *node, rc_cmd_t cmd, int32_t arg_mm, uint16_t *detail);
 
-/* Parameter access from any transport. */
+/* Parameter access from any transport.  A SET is range-checked and accepted only while the
+ * robot is idle with both rings clamped (rc_node.c: rc_node_param_write_allowed). */
 rc_param_status_t rc_node_param_get(const rc_node_t *node, int index, int32_t *value);
 rc_param_status_t rc_node_param_set(rc_node_t *node, int index, int32_t value);
 

@@ -49,9 +49,10 @@ typedef enum {
     RC_PST_UNKNOWN_ID = 1,
     RC_PST_OUT_OF_RANGE = 2,
     RC_PST_READ_ONLY = 3,
-    RC_PST_REFUSED_MOVING = 4,
+    RC_PST_REFUSED_MOVING = 4,     /* a SET while a node is not idle */
     RC_PST_BAD_OP = 5,
     RC_PST_STORE_FAILED = 6,
+    RC_PST_REFUSED_UNCLAMPED = 7,  /* a SET while a ring is not confirmed clamped */
 } rc_param_status_t;
 
 /* Reasons a received frame was rejected (DBC "LastReject"). */

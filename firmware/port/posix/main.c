@@ -1,9 +1,11 @@
 /* ringclimb firmware as a Linux process (the POSIX port).  One process stands in for one ring
  * controller: it owns the node core, connects it to a CAN bus (socketcand client or SocketCAN),
- * serves the console on a pseudo-terminal or on stdin/stdout, and keeps the parameters in a file.
+ * serves the console on a pseudo-terminal or on stdin/stdout, and keeps the parameters in a
+ * non-volatile store (rc_nv.h over nv_file.h: two banks in one file, power-cut safe).
  *
  *   ringfw [--node 1|2] [--can socketcand:HOST:PORT:BUS | socketcan:IFACE]
- *          --console pty|stdio [--params FILE] [--clock sim|wall]
+ *          --console pty|stdio [--params FILE] [--params-import TEXT] [--clock sim|wall]
+ *   ringfw [--node 1|2] [--params FILE] [--params-import TEXT] --params-export TEXT
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -17,6 +19,7 @@
 #include <unistd.h>
 
 #include "can_io.h"
+#include "nv_file.h"
 #include "params_file.h"
 #include "rc_console.h"
 #include "rc_node.h"
@@ -27,6 +30,8 @@ typedef struct {
     bool console_is_pty;
     int console_slave; /* our own handle on the pty's slave side (kept open) */
     const char *params_path;
+    nv_file_t nv_file;
+    rc_nv_t nv;
     can_io_t can;
     bool have_can;
     rc_node_t node;
@@ -83,7 +88,66 @@ static int hal_params_store(void *ctx, const rc_params_t *params)
     if (app->params_path == NULL) {
         return 0; /* no storage configured: the value lives until the process ends */
     }
-    return params_file_store(app->params_path, params);
+    int rc = rc_nv_write(&app->nv, params);
+    if (rc != RC_OK) {
+        fprintf(stderr, "ringfw: %s: parameters not stored (error %d), the stored set is unchanged\n",
+                app->params_path, rc);
+        return -1;
+    }
+    return 0;
+}
+
+static const char *bank_name(uint8_t st)
+{
+    static const char *const names[] = {"valid", "blank", "bad", "unreadable"};
+    return st < 4u ? names[st] : "?";
+}
+
+/* Boot the parameters from the store (--params) and the text file (--params-import). */
+static int load_params(app_t *app, const char *import_path)
+{
+    char err[512];
+    if (app->params_path != NULL) {
+        if (nv_file_open(&app->nv_file, app->params_path, err, sizeof err) != 0) {
+            fprintf(stderr, "ringfw: --params: %s\n", err);
+            return -1;
+        }
+        rc_params_t p;
+        int rc = rc_nv_boot(&app->nv, &app->nv_file.io, &p);
+        uint16_t detail = (uint16_t)(app->nv.bank[0] | (app->nv.bank[1] << 8));
+        if (rc == RC_OK && rc_node_load_params(&app->node, &p) == RC_OK) {
+            rc_node_nv_boot(&app->node, RC_NODE_NV_STORED, detail);
+        } else if (rc == RC_NV_BLANK) {
+            rc_node_nv_boot(&app->node, RC_NODE_NV_BLANK, detail);
+        } else {
+            rc_node_nv_boot(&app->node, RC_NODE_NV_LOST, detail);
+            fprintf(stderr,
+                    "ringfw: %s: no valid parameter set (bank 0 %s, bank 1 %s%s): running on "
+                    "defaults, fault PARAM_LOST raised\n",
+                    app->params_path, bank_name(app->nv.bank[0]), bank_name(app->nv.bank[1]),
+                    rc == RC_OK ? ", the stored set does not fit the robot" : "");
+        }
+    }
+    if (import_path != NULL) {
+        rc_params_t p = app->node.params;
+        if (access(import_path, R_OK) != 0) {
+            fprintf(stderr, "ringfw: --params-import: %s: %s\n", import_path, strerror(errno));
+            return -1;
+        }
+        if (params_file_load(import_path, &p, err, sizeof err) != 0) {
+            fprintf(stderr, "ringfw: --params-import: %s\n", err);
+            return -1;
+        }
+        if (rc_node_load_params(&app->node, &p) != RC_OK) {
+            fprintf(stderr, "ringfw: --params-import: %s: the limits do not fit the robot\n",
+                    import_path);
+            return -1;
+        }
+        if (app->params_path != NULL && hal_params_store(app, &p) != 0) {
+            return -1;
+        }
+    }
+    return 0;
 }
 
 static void can_rx(void *ctx, uint32_t id, const uint8_t *data, uint8_t len)
@@ -131,12 +195,16 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: ringfw [--node 1|2] [--can SPEC] --console pty|stdio [--params FILE]\n"
-            "              [--clock sim|wall]\n"
+            "              [--params-import TEXT] [--clock sim|wall]\n"
+            "       ringfw [--node 1|2] [--params FILE] [--params-import TEXT] --params-export TEXT\n"
             "  --node N        ring controller: 1 = ring A (gait master), 2 = ring B (default 1)\n"
             "  --can SPEC      socketcand:HOST:PORT:BUS or socketcan:IFACE (default: no bus)\n"
             "  --console MODE  pty: create a pseudo-terminal and print its path;\n"
             "                  stdio: stdin/stdout, exit 0 at end of input\n"
-            "  --params FILE   parameter file (name=value lines), loaded at start, written on set\n"
+            "  --params FILE   parameter store (two banks, created if missing), loaded at start,\n"
+            "                  written on set; a power cut never leaves it without a valid set\n"
+            "  --params-import TEXT  apply a name=value text file at start (and store it)\n"
+            "  --params-export TEXT  write the parameters as a name=value text file and exit\n"
             "  --clock MODE    wall (default) or sim (time from the plant's SimTick frames)\n");
 }
 
@@ -146,6 +214,9 @@ int main(int argc, char **argv)
     const char *console = NULL;
     const char *can_spec = NULL;
     const char *clock_mode = "wall";
+    const char *import_path = NULL;
+    const char *export_path = NULL;
+    app.nv_file.fd = -1;
     long node_id = 1;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -159,6 +230,10 @@ int main(int argc, char **argv)
             can_spec = argv[++i];
         } else if (strcmp(a, "--params") == 0 && has_value) {
             app.params_path = argv[++i];
+        } else if (strcmp(a, "--params-import") == 0 && has_value) {
+            import_path = argv[++i];
+        } else if (strcmp(a, "--params-export") == 0 && has_value) {
+            export_path = argv[++i];
         } else if (strcmp(a, "--clock") == 0 && has_value) {
             clock_mode = argv[++i];
         } else if (strcmp(a, "--node") == 0 && has_value) {
@@ -173,6 +248,18 @@ int main(int argc, char **argv)
             usage(stderr);
             return 2;
         }
+    }
+    if (export_path != NULL) {
+        app.hal.ctx = &app;
+        rc_node_init(&app.node, (uint8_t)node_id, false, &app.hal);
+        if (load_params(&app, import_path) != 0) {
+            return 2;
+        }
+        if (params_file_store(export_path, &app.node.params) != 0) {
+            fprintf(stderr, "ringfw: --params-export: %s: %s\n", export_path, strerror(errno));
+            return 1;
+        }
+        return 0;
     }
     if (console == NULL || (strcmp(console, "stdio") != 0 && strcmp(console, "pty") != 0)) {
         fprintf(stderr, "ringfw: --console pty|stdio is required\n");
@@ -202,13 +289,8 @@ int main(int argc, char **argv)
     app.hal.can_send = hal_can_send;
     app.hal.params_store = hal_params_store;
     rc_node_init(&app.node, (uint8_t)node_id, sim, &app.hal);
-    if (app.params_path != NULL) {
-        rc_params_t p = app.node.params;
-        if (params_file_load(app.params_path, &p, err, sizeof err) != 0 ||
-            rc_node_load_params(&app.node, &p) != RC_OK) {
-            fprintf(stderr, "ringfw: --params: %s\n", err);
-            return 2;
-        }
+    if (load_params(&app, import_path) != 0) {
+        return 2;
     }
     if (strcmp(console, "pty") == 0) {
         if (open_pty(&app) != 0) {

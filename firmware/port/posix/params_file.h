@@ -1,4 +1,5 @@
-/* Parameter persistence for the POSIX port: a text file of `name=value` lines.
+/* Parameters as a text file of `name=value` lines, for ringfw --params-import and
+ * --params-export (the node's own store is nv_file.h).
  * Loading validates every line (unknown names, bad numbers, out-of-range or inconsistent values
  * are errors naming the line); storing writes a temporary file, fsyncs it and renames it over
  * the old one, so a power cut leaves either the old or the new file, never a torn one. */

@@ -38,8 +38,7 @@ typedef struct {
     int32_t min;
     int32_t max;
     int32_t def;
-    const char *help;
-} rc_param_def_t;
+} rc_param_def_t; /* what each parameter means: the comments of the table in rc_params.c */
 
 typedef struct {
     int32_t v[RC_PARAM_COUNT];

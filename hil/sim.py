@@ -250,7 +250,7 @@ class Simulation:
                 halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
                 if truth.fallen:
                     break
-                if halted and (not queue or queue[0].command != "resume"):
+                if halted and not any(c.command == "resume" for c in queue):
                     halted_since = t if halted_since is None else halted_since
                     if t - halted_since > 1.0:
                         break

@@ -133,3 +133,17 @@ def test_same_scenario_and_seed_give_a_byte_identical_trace(tmp_path: Path, ring
         traces.append((tmp_path / f"run{k}" / "trace.log").read_bytes())
     assert len(traces[0]) > 10_000
     assert traces[0] == traces[1]
+
+
+def test_resume_after_an_estop_mid_motion_finishes_the_interval_then_climbs_on(
+    ringfw: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The emergency stop froze the legs mid-interval (pose unknown: motion refused); `resume`
+    reopens the free ring with the other confirmed closed, finishes the interval, clamps — and
+    a new climb then works."""
+    r = _run(ringfw, monkeypatch, (0.5, "climb", 500.0), (6.5, "estop", 0.0),
+             (8.0, "climb", 100.0), (9.0, "resume", 0.0), (16.0, "climb", 200.0))
+    assert r["invariant_violations"] == [] and r["falls"] == 0 and r["collisions"] == 0
+    assert r["final_state"] == "IDLE", r
+    assert r["final_clamps_open"] == [0.0, 0.0]
+    assert r["reached_height_mm"] >= 195.0, r["reached_height_mm"]

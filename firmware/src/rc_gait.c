@@ -252,19 +252,28 @@ static int rc_gait_try(const rc_gait_t *g, const rc_params_t *p, const rc_robot_
     return rc_ik(probot, cand, ik);
 }
 
-static void rc_gait_command_legs(rc_gait_t *g, const rc_ik_out_t *ik, const rc_params_t *p,
-                                 uint32_t now_ms)
+/* The legs must reach their targets within the travel time at the commanded speed plus a
+ * margin, else RC_GF_LEG_TRACKING. */
+static void rc_gait_set_deadline(rc_gait_t *g, const rc_params_t *p, uint32_t now_ms)
 {
     int32_t dmax = 0;
     for (int i = 0; i < RC_LEGS; ++i) {
-        g->leg_target_um[i] = ik->len_um[i];
-        int32_t d = rc_abs32(ik->len_um[i] - g->leg_cmd_um[i]);
+        int32_t d = rc_abs32(g->leg_target_um[i] - g->leg_cmd_um[i]);
         if (d > dmax) {
             dmax = d;
         }
     }
     uint32_t travel_ms = (uint32_t)(((int64_t)dmax * 1000) / p->v[RC_P_LEG_SPEED_UM_S]);
     g->t_deadline_ms = now_ms + travel_ms + RC_GAIT_LEG_MARGIN_MS;
+}
+
+static void rc_gait_command_legs(rc_gait_t *g, const rc_ik_out_t *ik, const rc_params_t *p,
+                                 uint32_t now_ms)
+{
+    for (int i = 0; i < RC_LEGS; ++i) {
+        g->leg_target_um[i] = ik->len_um[i];
+    }
+    rc_gait_set_deadline(g, p, now_ms);
 }
 
 static void rc_gait_report(const rc_gait_t *g, const rc_pose_t *pose, int32_t step,
@@ -494,6 +503,7 @@ void rc_gait_init(rc_gait_t *gait, const rc_pose_t *start_pose_ba)
     gait->target_um = 0;
     gait->free = RC_RING_B;
     gait->pose_lost = false;
+    gait->recover_pending = false;
     gait->hold_closing = false;
     gait->phase_intervals = 0;
     gait->idle_phases = 0;
@@ -617,6 +627,31 @@ static void rc_gait_interpolate(rc_gait_t *g, const rc_params_t *p)
     }
 }
 
+/* Recovery after an emergency stop froze the legs mid-interval (pose_lost): with the other ring
+ * confirmed closed the free ring opens again and its legs finish the interrupted interval — the
+ * lengths of the stored pose, which passed IK and the contour condition when it was planned —
+ * then it clamps and the pose is known again. */
+static void rc_gait_begin_recovery(rc_gait_t *g, const rc_gait_cfg_t *cfg, uint32_t now_ms,
+                                   rc_gait_out_t *out)
+{
+    rc_robot_t probot;
+    rc_pose_t phase;
+    rc_ik_out_t ik;
+    g->recover_pending = false;
+    rc_gait_phase_robot(cfg->robot, g->free, &probot);
+    rc_gait_phase_pose(&g->pose_ba, g->free, &phase);
+    if (rc_ik(&probot, &phase, &ik) != RC_OK) {
+        rc_gait_fault(g, RC_GF_LEG_TRACKING, now_ms, out); /* parameters changed since */
+        return;
+    }
+    for (int i = 0; i < RC_LEGS; ++i) {
+        g->leg_target_um[i] = ik.len_um[i];
+    }
+    g->job = RC_CMD_RESUME;
+    g->fault = RC_GF_NONE;
+    rc_gait_enter(g, RC_GS_RELEASE, now_ms);
+}
+
 /* Average the fixed ring's centring over the phase: it does not move while it holds, so each
  * new result refines c0 (a running mean over the first 8, then an exponential mean, 1/8). */
 static void rc_gait_track_fixed(rc_gait_t *g, const rc_gait_in_t *in)
@@ -674,7 +709,8 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
                 in->command == RC_CMD_HOME) &&
                (g->state == RC_GS_IDLE || g->state == RC_GS_STOPPED)) {
         if (g->pose_lost) {
-            /* an emergency stop froze the legs mid-interval: the pose is not known */
+            /* an emergency stop froze the legs mid-interval: the pose is not known until
+             * `resume` has finished that interval */
             rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
         } else {
             rc_gait_begin_job(g, cfg, in);
@@ -682,6 +718,10 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
                 rc_gait_enter(g, RC_GS_IDLE, now);
             }
         }
+    }
+
+    if (g->state == RC_GS_IDLE && g->recover_pending) {
+        rc_gait_begin_recovery(g, cfg, now, out);
     }
 
     uint32_t clamp_to = (uint32_t)p->v[RC_P_CLAMP_TIMEOUT_MS];
@@ -701,7 +741,11 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
             }
             break;
         }
-        if (in->clamp[g->free] == RC_CLAMP_OPEN) {
+        if (in->clamp[g->free] == RC_CLAMP_OPEN && g->job == RC_CMD_RESUME) {
+            rc_gait_set_deadline(g, p, now);
+            g->settle_until_ms = UINT32_MAX; /* marker: clamp after this move */
+            rc_gait_enter(g, RC_GS_MOVE, now);
+        } else if (in->clamp[g->free] == RC_CLAMP_OPEN) {
             g->settle_seq = in->centring_seq[g->free];
             g->settle_until_ms = now + RC_GAIT_SETTLE_MS;
             rc_gait_enter(g, RC_GS_SETTLE, now);
@@ -752,6 +796,7 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
                 }
                 if (in->clamp[g->free] == RC_CLAMP_CLOSED_CONFIRMED &&
                     in->clamp[other] == RC_CLAMP_CLOSED_CONFIRMED) {
+                    g->pose_lost = false; /* the legs finished their motion */
                     g->job = RC_CMD_NONE;
                     rc_gait_enter(g, RC_GS_STOPPED, now);
                 }
@@ -781,6 +826,12 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
             break;
         }
         /* the free ring holds: the phase is over */
+        if (g->job == RC_CMD_RESUME) {
+            g->pose_lost = false;
+            g->job = RC_CMD_NONE;
+            rc_gait_enter(g, RC_GS_IDLE, now);
+            break;
+        }
         g->idle_phases = g->phase_intervals == 0u ? g->idle_phases + 1u : 0u;
         if (g->idle_phases >= 2u && g->job != RC_CMD_HOME) {
             rc_gait_fault(g, RC_GF_IK, now, out); /* neither ring can take a step */
@@ -820,7 +871,7 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
     }
     /* Record the start pose of every sensor-guided phase when it begins (for homing). */
     if (g->state == RC_GS_RELEASE && g->t_state_ms == now && g->job != RC_CMD_HOME &&
-        g->job != RC_CMD_NONE && g->path_len < RC_GAIT_PATH_MAX) {
+        g->job != RC_CMD_NONE && g->job != RC_CMD_RESUME && g->path_len < RC_GAIT_PATH_MAX) {
         g->path_ring[g->path_len] = (uint8_t)g->free;
         rc_gait_store(&g->pose_ba, &g->path_pose[g->path_len]);
         g->path_len++;
@@ -851,5 +902,6 @@ void rc_gait_resume(rc_gait_t *gait)
         gait->node_state = RC_ST_IDLE;
         gait->fault = RC_GF_NONE;
         gait->job = RC_CMD_NONE;
+        gait->recover_pending = gait->pose_lost; /* the next step finishes the interval */
     }
 }

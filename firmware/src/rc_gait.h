@@ -109,6 +109,7 @@ typedef struct {
     int32_t target_um;
     rc_ring_t free;               /* the ring that moves in this phase */
     bool pose_lost;               /* an emergency stop interrupted a motion: pose unknown */
+    bool recover_pending;         /* resume: finish the interrupted interval (see the .c) */
     bool hold_closing;            /* stopping: the legs arrived, the free ring is closing */
     uint32_t phase_intervals;     /* intervals of the current phase */
     uint32_t idle_phases;         /* consecutive phases without a single interval */
@@ -147,7 +148,8 @@ typedef struct {
 
 void rc_gait_init(rc_gait_t *gait, const rc_pose_t *start_pose_ba);
 
-/* Leave FAULT or STOPPED for IDLE (the `resume` command). */
+/* Leave FAULT or STOPPED for IDLE (the `resume` command); after an emergency stop that froze
+ * the legs mid-interval the gait then finishes that interval (release, move, clamp) first. */
 void rc_gait_resume(rc_gait_t *gait);
 
 void rc_gait_step(rc_gait_t *gait, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,

@@ -20,6 +20,9 @@ required; every other table and key has a default):
   ``resume``), ``mm`` (distance, climb/descend only), ``at_s``, ``after`` (``"start"``: ``at_s``
   from the start of the run; ``"previous_done"``: ``at_s`` after the previous command completed),
   ``via = "can" | "console"``, ``node`` (0 = the command's usual target).
+* ``[[faults]]`` — faults to inject (:class:`hil.faults.Fault`: ``kind``, ``at_s``,
+  ``duration_s``, and per kind ``ring``, ``sensor``, ``leg``, ``node``, ``rate``,
+  ``magnitude_mm``); see :mod:`hil.faults` and ``docs/faults.md``.
 * ``[expect]`` — what the run must achieve (:class:`Expectations`).
 
 Validation: unknown tables and keys (named, with the allowed ones listed), wrong types and values
@@ -49,6 +52,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from hil.faults import Fault
 from hil.plant.actuators import ClampConfig, LegConfig
 from hil.plant.params import describe_range, param
 from hil.plant.plant import Plant, PlantConfig, StartPose
@@ -177,6 +181,7 @@ class Scenario:
     control: ControlConfig
     commands: tuple[Command, ...]
     expect: Expectations
+    faults: tuple[Fault, ...] = ()
 
     @property
     def target_height_mm(self) -> float:
@@ -249,7 +254,7 @@ def load_scenario(path_or_name: str | Path | None = None) -> Scenario:
 
 
 _TABLES = ("scenario", "structure", "robot", "sensors", "legs", "clamps", "start", "control",
-           "commands", "expect")
+           "commands", "faults", "expect")
 
 
 def scenario_from_dict(data: dict[str, Any], path: Path | None = None) -> Scenario:
@@ -262,9 +267,9 @@ def scenario_from_dict(data: dict[str, Any], path: Path | None = None) -> Scenar
     for key, value in data.items():
         if key not in _TABLES:
             raise err(f"unknown table [{key}]; allowed tables: " + ", ".join(_TABLES))
-        if key == "commands":
+        if key in ("commands", "faults"):
             if not isinstance(value, list):
-                raise err("commands must be an array of tables: write [[commands]]")
+                raise err(f"{key} must be an array of tables: write [[{key}]]")
         elif not isinstance(value, dict):
             raise err(f"[{key}] must be a table, got {_tname(value)}")
 
@@ -307,6 +312,12 @@ def scenario_from_dict(data: dict[str, Any], path: Path | None = None) -> Scenar
                       f"command's {commands[-1].at_s:g} s: list commands in time order")
         commands.append(cmd)
 
+    faults = []
+    for i, f in enumerate(data.get("faults", []), start=1):
+        if not isinstance(f, dict):
+            raise err(f"[[faults]] #{i} must be a table")
+        faults.append(_build(Fault, f, f"[[faults]] #{i}", where))
+
     if control.step_min_mm > control.step_max_mm:
         raise err(f"[control] step_min_mm ({control.step_min_mm:g}) exceeds step_max_mm "
                   f"({control.step_max_mm:g})")
@@ -319,6 +330,7 @@ def scenario_from_dict(data: dict[str, Any], path: Path | None = None) -> Scenar
         name=name, description=info.description, seed=info.seed, timeout_s=info.timeout_s,
         path=path, structure=structure, robot=robot, sensors=sensors, legs=legs, clamps=clamps,
         start=start, control=control, commands=tuple(commands), expect=expect,
+        faults=tuple(faults),
     )
     problems = check_feasible(scenario)
     if problems:

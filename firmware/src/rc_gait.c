@@ -14,6 +14,7 @@
 #define RC_GAIT_LATERAL_Q30 93940286    /* tan(5 deg), Q30: largest centring shift per step */
 #define RC_GAIT_FEEDBACK_UM 100000      /* axis steering: offset feedback baseline past the step */
 #define RC_GAIT_KAPPA_BASE_UM 30000     /* curvature: the shortest travel a turn is divided by */
+#define RC_GAIT_OFFSET_MAX_UM 10000     /* a centring offset beyond this is an outlier */
 
 /* ---------------------------------------------------------------- frame helpers */
 
@@ -525,6 +526,7 @@ void rc_gait_init(rc_gait_t *gait, const rc_pose_t *start_pose_ba)
     }
     gait->legs_initialised = false;
     gait->intervals = 0;
+    gait->outliers = 0;
     gait->cycles = 0;
     gait->path_len = 0;
     gait->home_goal = *start_pose_ba;
@@ -652,13 +654,22 @@ static void rc_gait_begin_recovery(rc_gait_t *g, const rc_gait_cfg_t *cfg, uint3
     rc_gait_enter(g, RC_GS_RELEASE, now_ms);
 }
 
+/* A ring that the gait has centred sits within a few mm of the centre line: a larger offset comes
+ * from a bad reading (a spike, a stuck sensor) and is not acted on. */
+static bool rc_gait_plausible(int32_t dx_um, int32_t dy_um)
+{
+    int64_t lim = RC_GAIT_OFFSET_MAX_UM;
+    return (int64_t)dx_um * dx_um + (int64_t)dy_um * dy_um <= lim * lim;
+}
+
 /* Average the fixed ring's centring over the phase: it does not move while it holds, so each
  * new result refines c0 (a running mean over the first 8, then an exponential mean, 1/8). */
 static void rc_gait_track_fixed(rc_gait_t *g, const rc_gait_in_t *in)
 {
     rc_ring_t fixed = rc_other(g->free);
     if (!in->centring_valid[fixed] || in->centring_code[fixed] != RC_OK ||
-        (g->fix_n > 0u && in->centring_seq[fixed] == g->fix_seq)) {
+        (g->fix_n > 0u && in->centring_seq[fixed] == g->fix_seq) ||
+        !rc_gait_plausible(in->centring_dx_um[fixed], in->centring_dy_um[fixed])) {
         return;
     }
     g->fix_seq = in->centring_seq[fixed];
@@ -763,6 +774,13 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
             bool fresh = in->centring_valid[g->free] &&
                          in->centring_seq[g->free] - g->settle_seq >= 2u &&
                          now >= g->settle_until_ms;
+            if (fresh && in->centring_code[g->free] == RC_OK &&
+                !rc_gait_plausible(in->centring_dx_um[g->free], in->centring_dy_um[g->free])) {
+                /* an outlier (a spike, a stuck sensor): wait for the next result */
+                g->outliers++;
+                g->settle_seq = in->centring_seq[g->free] - 1u;
+                fresh = false;
+            }
             if (!fresh || in->centring_code[g->free] != RC_OK) {
                 if (now - g->t_state_ms > RC_GAIT_SETTLE_TIMEOUT_MS) {
                     rc_gait_fault(g, RC_GF_CENTRING, now, out);

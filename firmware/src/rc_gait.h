@@ -133,6 +133,7 @@ typedef struct {
     bool legs_initialised;
     uint32_t intervals;
     uint32_t cycles;
+    uint32_t outliers;            /* centring results not acted on (implausible offsets) */
     /* homing replay: each phase's moving ring and starting pose */
     uint8_t path_ring[RC_GAIT_PATH_MAX];
     rc_gait_pose_rec_t path_pose[RC_GAIT_PATH_MAX];

@@ -28,10 +28,12 @@ CM4_DIR      := $(BUILD)/cortex-m4
 CM4_PORT     := firmware/port/cortex-m4
 CM4_ARCH     := -mcpu=cortex-m4 -mthumb -mfloat-abi=soft
 # The per-interval kernels are built for speed, everything else (console, protocol, gait
-# sequencing, generated pack/unpack) for size: the node must fit 32 KiB of flash.
+# sequencing, generated pack/unpack) for size: the node must fit 32 KiB of flash.  The beam-aware
+# centring (rc_centring) is built for size too: -Os is both smaller and, with its inline
+# branch-free roundings, no slower there than -O2 (measured under qemu -icount).
 CM4_OPT      ?= -O2
 CM4_OPT_SIZE ?= -Os
-CM4_HOT      := rc_fixed rc_vec rc_fit rc_ik rc_pose rc_centring
+CM4_HOT      := rc_fixed rc_vec rc_fit rc_ik rc_pose
 CM4_BASE     := $(CORE_FLAGS) $(CM4_ARCH) -g -ffunction-sections -fdata-sections \
                 -fstack-usage -fcallgraph-info=su
 CM4_CFLAGS   := $(CM4_BASE) $(CM4_OPT)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ctypes as ct
 import math
 
 import numpy as np
@@ -107,3 +108,30 @@ def test_normalise(core: Core) -> None:
         assert np.max(np.abs(np.array(u) / Q30 - want)) < 4e-9
     assert core.normalise((0, 0, 0))[0] == -3
     assert core.normalise((1, 0, 0))[0] == -3
+
+
+def test_udiv64_exact(core: Core) -> None:
+    """rc_udiv64 and rc_udiv64_32 (the kernels' 64-bit division on 32-bit hardware dividers, no
+    libgcc) give the exact quotient and remainder, at the word-size edges and at random."""
+    u64 = ct.c_uint64
+    div = core.lib.rc_udiv64
+    div.restype = u64
+    div.argtypes = [u64, u64, ct.POINTER(u64)]
+    div32 = core.lib.rc_udiv64_32
+    div32.restype = ct.c_uint32
+    div32.argtypes = [u64, ct.c_uint32, ct.POINTER(ct.c_uint32)]
+    top = (1 << 64) - 1
+    edges = [0, 1, 2, 3, (1 << 31) - 1, 1 << 31, (1 << 32) - 1, 1 << 32, (1 << 32) + 1,
+             (1 << 62) - 1, 1 << 62, 1 << 63, top - 1, top]
+    rng = np.random.default_rng(9)
+    bits = rng.integers(1, 65, size=(20_000, 2))
+    cases = [(n, d) for n in edges for d in edges if d > 0]
+    cases += [(int(rng.integers(0, 1 << 62)) << 2 >> (64 - int(a)),
+               max(1, int(rng.integers(0, 1 << 62)) << 2 >> (64 - int(b)))) for a, b in bits]
+    rem = u64()
+    rem32 = ct.c_uint32()
+    for n, d in cases:
+        assert (div(n, d, ct.byref(rem)), rem.value) == divmod(n, d), (n, d)
+        d32 = d & 0xFFFFFFFF or 1
+        n32 = n % (d32 << 32)  # the quotient fits 32 bits
+        assert (div32(n32, d32, ct.byref(rem32)), rem32.value) == divmod(n32, d32), (n32, d32)

@@ -11,8 +11,6 @@ import logging
 import subprocess
 from pathlib import Path
 
-import pytest
-
 from hil import target as tgt
 from hil.core import ROOT
 
@@ -108,19 +106,16 @@ def test_stack_usage_files_and_call_graph(build_dir: Path) -> None:
         assert obj.with_suffix(".su").exists(), obj
     frames = tgt.stack_frames(build_dir / "obj")
     assert frames and all(f.qualifier == "static" for f in frames)
-    lib = tgt.asm_frames(build_dir / "kernels.lst", ["__aeabi_uldivmod", "__aeabi_ldivmod",
-                                                     "__udivmoddi4"])
-    assert set(lib) == {"__aeabi_uldivmod", "__aeabi_ldivmod", "__udivmoddi4"}
+    helpers = {"__aeabi_uldivmod", "__aeabi_ldivmod", "__udivmoddi4"}
+    lib = tgt.asm_frames(build_dir / "kernels.lst", sorted(helpers))
+    # the kernels divide through rc_udiv64; whichever libgcc helpers the image still links
+    # (console and gait code) have their frames read
+    assert set(lib) <= helpers
     for entry in ("rc_ik", "rc_fit_circle3", "rc_pose_step"):
         bound, chain = tgt.callgraph_stack_bound(build_dir / "obj", entry, lib)
         assert chain[0] == entry and 0 < bound < 4096, (entry, bound, chain)
 
 
-@pytest.mark.xfail(
-    reason="measured 2.6 KiB > the 2 KiB node stack budget (console ik: rc_guard_from_legs has a "
-    "1088 B frame); see the issue #5 report for the proposed reduction",
-    strict=False,
-)
 def test_node_stack_within_budget(build_dir: Path) -> None:
     """The painted high-water mark of the node image after console commands that run IK (with
     the guard), the circle fit and typed poses."""

@@ -28,12 +28,11 @@ static uint64_t rc_uabs(int64_t x)
     return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x;
 }
 
-/* rc_shr_round(x, s) (round(x / 2^s), ties away from zero, 1 <= s <= 62) through the out-of-line
- * rc_mul64x32_shr(x, 1, s), which is exactly that: a dozen inline copies of rc_shr_round's 64-bit
- * variable shifts would add ~700 bytes of Thumb code. */
-static int64_t rc_beam_shr(int64_t x, unsigned s)
+/* rc_shr_round(x, s): round(x / 2^s), ties away from zero, 1 <= s <= 62 (branch-free, a few
+ * instructions for a constant s). */
+static inline int64_t rc_beam_shr(int64_t x, unsigned s)
 {
-    return rc_mul64x32_shr(x, 1, s);
+    return rc_shr_round(x, s);
 }
 
 /* First estimate of T in 1/256 µm from the closed form of  K9 T^2 - 2 F3 T - M9^2 / 108 = 0

@@ -74,14 +74,14 @@
  *                      edge, not toward the centre: fall back to the plain fit or re-centre).
  *   RC_OK              out holds the estimate.
  *
- * COST (one call; the Cortex-M4 has no 64-bit divide: each is an __aeabi_[u]ldivmod call, ~80-100
- * instructions): 5 64-bit divisions (estimate, Newton step, cy, sqrt(3) cx, and the one inside
- * rc_isqrt64) + 1 square root + 1 rc_sincos; 1 division more per extra Newton step (only far
- * outside the accepted domain).  The plain fit: 7 (5 + one in each of its two square roots) + 2
- * square roots.  Measured under qemu -icount (instructions, mps2-an386, -O2): plain ~1000, beam
- * ~2500, mostly the ~25 out-of-line rc_mul64x32_shr calls (kept out of line for flash: the
- * function is ~2 KiB of Thumb-2 code, the plain fit ~1 KiB).
- *
+ * COST (one call): 4 exact 64-bit divisions (estimate, Newton step, cy, sqrt(3) cx), each
+ * through rc_udiv64 (two 32-bit hardware divisions on the Cortex-M4, no libgcc 64-bit division)
+ * + 1 square root (32-bit hardware divisions only) + 1 rc_sincos + ~12 64x32 products
+ * (rc_mul64x32_shr, out of line); 1 division more per extra Newton step (only far outside the
+ * accepted domain).  The plain fit: 3 divisions + 1 square root.  Under qemu -icount
+ * (mps2-an386, built -Os, ~2.1 KiB of Thumb-2 code): ~2000 instructions per call in the accepted
+ * domain; the plain fit ~800 (hil.bench_target).
+
  * STRAIGHT WALLS.  Exact perpendicular distances to a line give k = 0 exactly (DEGENERATE).  Once
  * rounded to the µm, k may come out slightly positive; the root is then either huge (DEGENERATE
  * by fit_max_radius_um) or a finite spurious one with r <= 0 or off-cone (BEAM): never RC_OK.

@@ -1,17 +1,22 @@
 /* ringclimb firmware core — fixed-point arithmetic (see rc_fixed.h). */
 #include "rc_fixed.h"
 
-/* floor(sqrt(h)) for h in [2^30, 2^32): integer Newton from above, started on the tangent of
- * sqrt at 2^30 (an upper bound: sqrt is concave); 3-4 hardware divisions. */
+/* floor(sqrt(h)) for h in [2^30, 2^32): the tangent of sqrt at the start c = i 2^29 of h's
+ * eighth of the range (i = h >> 29: an upper bound, sqrt is concave; S_i = ceil(sqrt(c)), K_i =
+ * 2^32 / (2 sqrt(c)) rounded up) is within 3.1 % above the root; two integer Newton steps from
+ * above leave floor(sqrt(h)) or one more, one comparison settles it.  Checked for every h. */
+static const uint16_t rc_sqrt_tan_s[8] = {0, 0, 32768, 40133, 46341, 51811, 56756, 61304};
+static const uint32_t rc_sqrt_tan_k[8] = {0, 0, 65536, 53510, 46341, 41449, 37838, 35031};
+
 static uint32_t rc_isqrt32_norm(uint32_t h)
 {
-    uint32_t y = 32768u + ((h - 0x40000000u) >> 16) + 1u;
-    for (int i = 0; i < 8; ++i) {
-        uint32_t z = (y + h / y) >> 1;
-        if (z >= y) {
-            break;
-        }
-        y = z;
+    uint32_t i = h >> 29;
+    uint32_t y = rc_sqrt_tan_s[i] +
+                 (uint32_t)(((uint64_t)(h - (i << 29)) * rc_sqrt_tan_k[i]) >> 32) + 1u;
+    y = (y + h / y) >> 1;
+    y = (y + h / y) >> 1;
+    if ((uint64_t)y * y > h) {
+        --y;
     }
     return y;
 }
@@ -26,8 +31,9 @@ uint32_t rc_isqrt64_floor(uint64_t x)
 {
     /* Estimate, then make it exact: normalise x by an even shift into [2^62, 2^64), take the
      * 16-bit root s of the top word and one Taylor step for the next 16 bits (within a few
-     * units of the root), then step the estimate until r^2 <= xn < (r+1)^2.  The result is
-     * floor(sqrt(xn)) shifted back, which is floor(sqrt(x)). */
+     * units of the root), then step the estimate until r^2 <= xn < (r+1)^2, tracking the
+     * remainder e = xn - r^2.  The result is floor(sqrt(xn)) shifted back, which is
+     * floor(sqrt(x)). */
     if (x == 0u) {
         return 0u;
     }
@@ -36,17 +42,19 @@ uint32_t rc_isqrt64_floor(uint64_t x)
     uint32_t h = (uint32_t)(xn >> 32);
     uint32_t s = rc_isqrt32_norm(h);
     uint32_t rem = h - s * s; /* 0 .. 2 s */
-    uint64_t r = ((uint64_t)s << 16) + (((uint64_t)rem << 15) / s);
-    if (r > 0xFFFFFFFFu) {
-        r = 0xFFFFFFFFu;
-    }
-    while (r * r > xn) {
+    /* rem <= 2 s < 2^17: rem 2^15 fits 32 bits (a hardware division) */
+    uint64_t r64 = ((uint64_t)s << 16) + ((rem << 15) / s);
+    uint32_t r = r64 > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)r64;
+    int64_t e = (int64_t)(xn - (uint64_t)r * r); /* |.| < 2^36 */
+    while (e < 0) {
+        e += 2 * (int64_t)r - 1;
         --r;
     }
-    while (r < 0xFFFFFFFFu && (r + 1u) * (r + 1u) <= xn) {
+    while (r < 0xFFFFFFFFu && e > 2 * (int64_t)r) {
         ++r;
+        e -= 2 * (int64_t)r - 1;
     }
-    return (uint32_t)(r >> (z / 2u));
+    return r >> (z / 2u);
 }
 
 uint32_t rc_isqrt64(uint64_t x)
@@ -63,13 +71,84 @@ uint32_t rc_isqrt64(uint64_t x)
     return r;
 }
 
+uint32_t rc_udiv64_32(uint64_t n, uint32_t d, uint32_t *rem)
+{
+    /* Normalise d to [2^31, 2^32) and divide the shifted 64-bit numerator by 16-bit
+     * digits: each quotient digit is estimated from the top digit of d (one hardware division)
+     * and corrected at most twice (Knuth, TAOCP vol. 2, 4.3.1, algorithm D). */
+    unsigned s = (unsigned)__builtin_clz(d);
+    uint32_t v = d << s;
+    uint32_t vn1 = v >> 16;
+    uint32_t vn0 = v & 0xFFFFu;
+    uint64_t nn = n << s; /* n < d 2^32 <= 2^(64 - s): nothing is lost */
+    uint32_t un32 = (uint32_t)(nn >> 32);
+    uint32_t un10 = (uint32_t)nn;
+    uint32_t un1 = un10 >> 16;
+    uint32_t un0 = un10 & 0xFFFFu;
+    uint32_t q1 = un32 / vn1;
+    uint32_t rhat = un32 - q1 * vn1;
+    while (q1 > 0xFFFFu || q1 * vn0 > ((rhat << 16) | un1)) {
+        --q1;
+        rhat += vn1;
+        if (rhat > 0xFFFFu) {
+            break;
+        }
+    }
+    uint32_t un21 = (un32 << 16) + un1 - q1 * v; /* mod 2^32: the true value is below v */
+    uint32_t q0 = un21 / vn1;
+    rhat = un21 - q0 * vn1;
+    while (q0 > 0xFFFFu || q0 * vn0 > ((rhat << 16) | un0)) {
+        --q0;
+        rhat += vn1;
+        if (rhat > 0xFFFFu) {
+            break;
+        }
+    }
+    *rem = ((un21 << 16) + un0 - q0 * v) >> s;
+    return (q1 << 16) + q0;
+}
+
+uint64_t rc_udiv64(uint64_t n, uint64_t d, uint64_t *rem)
+{
+    uint32_t dh = (uint32_t)(d >> 32);
+    uint32_t r;
+    if (dh == 0u) {
+        uint32_t dl = (uint32_t)d;
+        uint32_t nh = (uint32_t)(n >> 32);
+        uint32_t qh = 0;
+        if (nh >= dl) {
+            qh = nh / dl;
+            nh -= qh * dl;
+        }
+        uint32_t ql = rc_udiv64_32(((uint64_t)nh << 32) | (uint32_t)n, dl, &r);
+        *rem = r;
+        return ((uint64_t)qh << 32) | ql;
+    }
+    /* d >= 2^32, so q < 2^32: divide by the top 32 bits of d (normalised), which over-estimates
+     * q by at most one after the decrement below; one multiply-subtract settles it (Hacker's
+     * Delight, 9-5, divDu). */
+    unsigned s = (unsigned)__builtin_clz(dh);
+    uint32_t v1 = (uint32_t)((d << s) >> 32);
+    uint64_t q = ((uint64_t)rc_udiv64_32(n >> 1, v1, &r) << s) >> 31;
+    if (q != 0u) {
+        --q;
+    }
+    uint64_t rr = n - q * d;
+    if (rr >= d) {
+        ++q;
+        rr -= d;
+    }
+    *rem = rr;
+    return q;
+}
+
 int64_t rc_div_round(int64_t num, int64_t den)
 {
     bool neg = (num < 0) != (den < 0);
     uint64_t n = num < 0 ? (uint64_t)0 - (uint64_t)num : (uint64_t)num;
     uint64_t d = den < 0 ? (uint64_t)0 - (uint64_t)den : (uint64_t)den;
-    uint64_t q = n / d;
-    uint64_t r = n - q * d;
+    uint64_t r;
+    uint64_t q = rc_udiv64(n, d, &r);
     if (r >= d - r) { /* r >= d/2, ties away from zero */
         q += 1u;
     }

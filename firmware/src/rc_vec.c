@@ -32,36 +32,43 @@ int rc_vec_normalise(const int64_t v[3], q30_t out_q30[3])
     if (mx >= ((uint64_t)1 << 62)) {
         return RC_ERR_OVERFLOW;
     }
-    /* Bring the largest component to [2^30, 2^31) (shift up small vectors, down large ones) so the
-     * norm has 30+ significant bits and the squares' sum stays below 2^64. */
-    unsigned up = 0;
-    unsigned down = 0;
-    uint64_t m = mx;
-    if (m == 0u) {
+    if (mx == 0u) {
         return RC_ERR_DEGENERATE;
     }
-    while (m >= ((uint64_t)1 << 31)) {
-        m >>= 1;
-        ++down;
-    }
-    while (m < ((uint64_t)1 << 30)) {
-        m <<= 1;
-        ++up;
-    }
-    if (up > 0u && mx < 16u) {
+    /* Bring the largest component to [2^30, 2^31) (shift up small vectors, down large ones) so the
+     * norm has 30+ significant bits and the squares' sum stays below 2^64: from the bit length
+     * of the largest component. */
+    uint32_t hi = (uint32_t)(mx >> 32);
+    unsigned bits = hi != 0u ? 64u - (unsigned)__builtin_clz(hi)
+                             : 32u - (unsigned)__builtin_clz((uint32_t)mx);
+    if (bits < 31u && mx < 16u) {
         return RC_ERR_DEGENERATE; /* a handful of LSB carries no direction */
     }
+    /* |w| <= 2^31 (rounding may reach it): as magnitudes they fit uint32 */
     int64_t w[3];
+    uint32_t aw[3];
     for (int i = 0; i < 3; ++i) {
-        w[i] = down > 0u ? rc_shr_round(v[i], down) : v[i] * ((int64_t)1 << up);
+        w[i] = bits > 31u ? rc_shr_round(v[i], bits - 31u) : v[i] * ((int64_t)1 << (31u - bits));
+        aw[i] = (uint32_t)rc_abs64(w[i]);
     }
-    uint64_t n2 = (uint64_t)(w[0] * w[0]) + (uint64_t)(w[1] * w[1]) + (uint64_t)(w[2] * w[2]);
-    uint32_t n = rc_isqrt64(n2);
-    if (n == 0u) {
-        return RC_ERR_DEGENERATE;
-    }
+    uint64_t n2 = (uint64_t)aw[0] * aw[0] + (uint64_t)aw[1] * aw[1] + (uint64_t)aw[2] * aw[2];
+    uint32_t n = rc_isqrt64(n2); /* >= max |w| >= 2^30 */
+    /* round(w 2^30 / n), ties away from zero, exactly: the quotient (<= 2^30) is estimated from
+     * one normalised reciprocal of n (n 2^e in [2^31, 2^32), e = 0 or 1, rcp = floor((2^63 - 1)
+     * / (n 2^e))), at most 2 below the true one, and settled by its remainder. */
+    unsigned e = (unsigned)__builtin_clz(n);
+    uint32_t rem;
+    uint32_t rcp = rc_udiv64_32(((uint64_t)1 << 63) - 1u, n << e, &rem);
     for (int i = 0; i < 3; ++i) {
-        out_q30[i] = (q30_t)rc_div_round(w[i] * ((int64_t)1 << 30), (int64_t)n);
+        uint64_t num = (uint64_t)aw[i] << 30;
+        uint32_t q = (uint32_t)(((uint64_t)aw[i] * rcp) >> 32) >> (1u - e);
+        uint64_t r = num - (uint64_t)q * n;
+        while (r >= n) {
+            ++q;
+            r -= n;
+        }
+        q += r >= (uint64_t)n - r ? 1u : 0u;
+        out_q30[i] = w[i] < 0 ? -(q30_t)q : (q30_t)q;
     }
     return RC_OK;
 }

@@ -59,6 +59,17 @@ def test_no_float_no_heap_no_libc(build_dir: Path) -> None:
         assert tgt.vfp_instructions(img) == [], img.name
 
 
+def test_node_image_links_no_64_bit_division(build_dir: Path) -> None:
+    """Every quotient in the node runs on the 32-bit hardware divider (rc_udiv64_32/rc_udiv64):
+    libgcc's 64-bit division (100-250 instructions a call, 850 B of flash) is not linked."""
+    tools = tgt.Tools.find().require()
+    out = subprocess.run([str(tools.nm), str(build_dir / "ringcore.elf")], capture_output=True,
+                         text=True, check=True).stdout
+    names = {ln.split()[-1] for ln in out.splitlines() if ln.strip()}
+    assert not names & {"__aeabi_ldivmod", "__aeabi_uldivmod", "__udivmoddi4", "__divmoddi4"}
+    assert "rc_udiv64_32" in names
+
+
 def test_checks_reject_float_heap_and_libc(build_dir: Path, tmp_path: Path) -> None:
     """Both the build's check script and the Python rules catch each kind of violation."""
     tools = tgt.Tools.find().require()

@@ -164,13 +164,16 @@ int64_t rc_mul64x32_shr(int64_t a, int32_t b, unsigned s)
 
 uint32_t rc_udeg_to_bam(int64_t angle_udeg)
 {
-    int64_t m = angle_udeg % RC_UDEG_TURN;
-    if (m < 0) {
-        m += RC_UDEG_TURN;
+    uint64_t mag = angle_udeg < 0 ? (uint64_t)0 - (uint64_t)angle_udeg : (uint64_t)angle_udeg;
+    uint64_t m;
+    (void)rc_udiv64(mag, (uint64_t)RC_UDEG_TURN, &m);
+    if (angle_udeg < 0 && m != 0u) {
+        m = (uint64_t)RC_UDEG_TURN - m; /* the angle modulo a turn, in [0, turn) */
     }
     /* m < 3.6e8 < 2^29, so m * 2^32 < 2^61. */
-    uint64_t bam = ((uint64_t)m * ((uint64_t)1 << 32) + (uint64_t)(RC_UDEG_TURN / 2)) /
-                   (uint64_t)RC_UDEG_TURN;
+    uint64_t rem;
+    uint64_t bam = rc_udiv64(m * ((uint64_t)1 << 32) + (uint64_t)(RC_UDEG_TURN / 2),
+                             (uint64_t)RC_UDEG_TURN, &rem);
     return (uint32_t)(bam & 0xFFFFFFFFu); /* 2^32 wraps to 0 */
 }
 

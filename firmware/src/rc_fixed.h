@@ -6,8 +6,8 @@
  *   rc_udiv64    exact quotient and remainder (tested against Python's integers)
  * Cost on the Cortex-M4 (no 64-bit divide instruction): the divisions of the control interval's
  * kernels run on the 32-bit hardware divider (UDIV) through rc_udiv64_32 / rc_udiv64, never on
- * libgcc's 64-bit division (__aeabi_uldivmod, 100-250 instructions; only rc_udeg_to_bam, for
- * typed angles, still uses it); products are 32x32->64 (SMULL/UMULL/SMLAL).
+ * libgcc's 64-bit division (__aeabi_uldivmod, 100-250 instructions, and 850 B of flash: the node
+ * image links none of it); products are 32x32->64 (SMULL/UMULL/SMLAL).
  */
 #ifndef RC_FIXED_H
 #define RC_FIXED_H

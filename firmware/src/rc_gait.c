@@ -264,7 +264,8 @@ static void rc_gait_set_deadline(rc_gait_t *g, const rc_params_t *p, uint32_t no
             dmax = d;
         }
     }
-    uint32_t travel_ms = (uint32_t)(((int64_t)dmax * 1000) / p->v[RC_P_LEG_SPEED_UM_S]);
+    /* dmax < 2^22 µm (legs are shorter than 4 m): the product fits 32 bits */
+    uint32_t travel_ms = (uint32_t)dmax * 1000u / (uint32_t)p->v[RC_P_LEG_SPEED_UM_S];
     g->t_deadline_ms = now_ms + travel_ms + RC_GAIT_LEG_MARGIN_MS;
 }
 
@@ -617,8 +618,8 @@ static void rc_gait_interpolate(rc_gait_t *g, const rc_params_t *p)
             rmax = d;
         }
     }
-    int32_t step = (int32_t)(((int64_t)p->v[RC_P_LEG_SPEED_UM_S] * p->v[RC_P_CONTROL_PERIOD_MS]) /
-                             1000);
+    /* speed <= 25,000 µm/s and period <= 100 ms (their ranges): the product fits 32 bits */
+    int32_t step = p->v[RC_P_LEG_SPEED_UM_S] * p->v[RC_P_CONTROL_PERIOD_MS] / 1000;
     for (int i = 0; i < RC_LEGS; ++i) {
         if (rmax <= step) {
             g->leg_cmd_um[i] = g->leg_target_um[i];

@@ -439,7 +439,7 @@ static void rc_ring_start_pose(rc_node_t *node)
     for (int i = 0; i < RC_LEGS; ++i) {
         mean += node->io.leg_um[i];
     }
-    mean /= RC_LEGS;
+    mean = (int32_t)mean / RC_LEGS; /* six lengths below 2^22 µm: the sum fits 32 bits */
     const rc_robot_t *r = &node->robot;
     int64_t dx = (int64_t)r->b_um[0][0] - r->a_um[0][0];
     int64_t dy = (int64_t)r->b_um[0][1] - r->a_um[0][1];

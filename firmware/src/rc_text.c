@@ -1,5 +1,6 @@
 /* ringclimb firmware core — text helpers (see rc_text.h). */
 #include "rc_text.h"
+#include "rc_fixed.h"
 
 void rc_text_clear(rc_text_t *t)
 {
@@ -30,8 +31,9 @@ static void rc_text_uint(rc_text_t *t, uint64_t u, unsigned min_digits)
     char buf[24];
     unsigned n = 0;
     do {
-        buf[n++] = (char)('0' + (int)(u % 10u));
-        u /= 10u;
+        uint64_t digit;
+        u = rc_udiv64(u, 10u, &digit);
+        buf[n++] = (char)('0' + (int)digit);
     } while (u != 0u && n < sizeof buf);
     while (n < min_digits && n < sizeof buf) {
         buf[n++] = '0';
@@ -69,10 +71,11 @@ void rc_text_fixed(rc_text_t *t, int64_t v, unsigned decimals)
     if (v < 0) {
         rc_text_char(t, '-');
     }
-    rc_text_uint(t, u / scale, 1u);
+    uint64_t frac;
+    rc_text_uint(t, rc_udiv64(u, scale, &frac), 1u);
     if (decimals > 0u) {
         rc_text_char(t, '.');
-        rc_text_uint(t, u % scale, decimals);
+        rc_text_uint(t, frac, decimals);
     }
 }
 

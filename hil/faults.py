@@ -152,9 +152,8 @@ class FaultInjector:
                 continue
             keep = True
             for _, f in active:
-                if f.kind == "node_cut_off" and f.node == node:
-                    keep = False
-                elif f.kind == "frame_loss" and self._rng.random() < f.rate:
+                cut = f.kind == "node_cut_off" and f.node == node
+                if cut or (f.kind == "frame_loss" and self._rng.random() < f.rate):
                     keep = False
                 elif (f.kind == "frame_corrupt" and fid in self.protected_ids and data
                       and self._rng.random() < f.rate):

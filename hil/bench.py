@@ -17,6 +17,7 @@ BENCHES = {
     "bus": "hil.bench_bus",
     "target": "hil.bench_target",
     "climb": "hil.bench_climb",
+    "sim": "hil.bench_sim",
 }
 
 

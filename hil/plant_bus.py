@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from hil.plant import Plant
+from hil.simcodec import Codec
 from protocol.db import database
 
 
@@ -18,6 +19,9 @@ class PlantBus:
         self.plant = plant
         self.db = database()
         self._msgs = {m.name: m for m in self.db.messages}
+        codec = Codec.of(self.db)
+        self._enc = {name: (m.frame_id, codec.by_name[name].encode) for name, m in
+                     self._msgs.items() if name.startswith("Sim")}
         self.setpoints_10um: list[int | None] = [None] * 6
         self.legs_enabled = False
         self.release = [False, False]
@@ -28,20 +32,21 @@ class PlantBus:
         o = self.out
         frames: list[tuple[int, bytes]] = []
         tick_low = o.tick & 0xFF
+        enc = self._enc
         for name, first, shift in (("SimLegPos123_N1", 0, 0), ("SimLegPos456_N1", 3, 3)):
-            m = self._msgs[name]
+            fid, encode = enc[name]
             sig = {f"Leg{first + i + 1}Pos_10um": int(o.leg_pos_10um[first + i]) for i in range(3)}
             sig |= {"TickLow": tick_low, "EndStop": (o.leg_end_stop >> shift) & 7,
                     "DriveFault": (o.leg_drive_fault >> shift) & 7}
-            frames.append((m.frame_id, m.encode(sig)))
+            frames.append((fid, encode(sig)))
         for r, node in ((0, 1), (1, 2)):
-            m = self._msgs[f"SimClampIn_N{node}"]
-            frames.append((m.frame_id, m.encode({
+            fid, encode = enc[f"SimClampIn_N{node}"]
+            frames.append((fid, encode({
                 "PadContact": o.pad_contact[r], "ClosedSw": int(o.closed_switch[r]),
                 "OpenSw": int(o.open_switch[r]), "TickLow": tick_low})))
-            m = self._msgs[f"SimUltrasonic_N{node}"]
+            fid, encode = enc[f"SimUltrasonic_N{node}"]
             us, echo = o.us_um[r], o.us_echo[r]
-            frames.append((m.frame_id, m.encode({
+            frames.append((fid, encode({
                 "Us1_um": int(us[0]) if echo[0] else 0, "Us2_um": int(us[1]) if echo[1] else 0,
                 "Us3_um": int(us[2]) if echo[2] else 0,
                 "Echo1": int(echo[0]), "Echo2": int(echo[1]), "Echo3": int(echo[2])})))
@@ -60,5 +65,11 @@ class PlantBus:
         sp = None
         if all(v is not None for v in self.setpoints_10um):
             sp = np.array(self.setpoints_10um, dtype=np.float64) * 1e-5
-        self.out = self.plant.step(dt_s, sp, (self.release[0], self.release[1]),
-                                   self.legs_enabled)
+        self.out = self.plant.step_us(int(round(dt_s * 1e6)), sp,
+                                      (self.release[0], self.release[1]), self.legs_enabled,
+                                      defer_invariants=True)
+
+    def idle(self) -> None:
+        """The last step's invariant check (the runner's idle hook: while the nodes compute
+        the next tick, the plant still is at the state of the last one)."""
+        self.plant.check_invariants_now()

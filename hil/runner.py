@@ -1,37 +1,46 @@
 """The lock-step HIL run: the plant owns simulated time; the firmware nodes step with it.
 
+The runner is the bus: :class:`SimBus` serves the socketcand rawmode protocol to the two
+firmware nodes itself (one thread, blocking sockets, one ``send`` per node and tick), so no hub
+thread relays frames and nothing competes for the interpreter lock.
+
 Per control period (tick k, time t):
-  1. the plant's outputs go on the bus: measured legs (node 1), clamp inputs and ultrasonic
-     readings (both nodes);
-  2. SimTick(k, t) follows; each node runs its control step on what it has received and answers
-     with SimStepDone(k) after its own outputs (leg setpoints, clamp drive, requests,
-     telemetry);
-  3. the runner collects everything up to both SimStepDone frames, E2E-checks the plant's
+  1. every node gets, in one write and in this order: the frames the OTHER node sent while the
+     runner collected tick k−1 (in the order that node sent them; its SimStepDone(k−1) last but
+     for anything it sent after it), then the host frames queued for tick k, then the plant's
+     outputs (measured legs, clamp inputs, ultrasonic readings), then SimTick(k, t) last;
+  2. each node runs its control step on what it has received and answers with SimStepDone(k)
+     after its own outputs (leg setpoints, clamp drive, requests, telemetry);
+  3. the runner reads each node's stream up to its SimStepDone(k), E2E-checks the plant's
      inputs, feeds telemetry to the oracles, and advances the plant by one period.
 
-The hub relays in order, so everything a node sent before its SimStepDone has arrived by then.
-The trace is written with simulated time stamps and, within a tick, in a canonical order
-(plant frames, then node 1's, then node 2's, each in the order sent), so the same scenario and
-seed give a byte-identical trace.
+A frame a node sends between ticks (a console command in ``--realtime`` runs) is read with the
+next tick's answers and relayed with the next batch. The trace is written with simulated time
+stamps and, within a tick, in a canonical order (host and plant frames and SimTick, then node
+1's, then node 2's, each in the order sent), so the same scenario and seed give a
+byte-identical trace.
 """
 
 from __future__ import annotations
 
 import logging
 import socket
+import struct
 import time
-from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from collections.abc import Callable
 from pathlib import Path
 from typing import Protocol
 
+from hil.simcodec import Codec, FastE2EReceiver
 from protocol.db import database
-from protocol.e2e import E2EReceiver, E2ESender, Verdict
+from protocol.e2e import E2ESender, Verdict
 
 log = logging.getLogger(__name__)
 
 SIM_TICK = 0x7E0
 STEP_DONE = {0x7E1: 1, 0x7E2: 2}
+_TICK_FMT = struct.Struct("<II")
+_ACCEPTED = (Verdict.OK, Verdict.INITIAL)
 
 
 def senders_by_id() -> dict[int, int]:
@@ -45,60 +54,177 @@ def senders_by_id() -> dict[int, int]:
     return out
 
 
-class SocketcandClient:
-    """A minimal, fast socketcand rawmode client (the runner sends and receives thousands of
-    frames per simulated minute; python-can's per-frame overhead would dominate)."""
+class _Peer:
+    """One node's connection."""
 
-    def __init__(self, host: str, port: int, bus: str, timeout: float = 5.0) -> None:
-        self.sock = socket.create_connection((host, port), timeout=timeout)
-        self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        self._buf = b""
-        self._expect(b"< hi >")
-        self.sock.sendall(f"< open {bus} >".encode())
-        self._expect(b"< ok >")
-        self.sock.sendall(b"< rawmode >")
-        self._expect(b"< ok >")
+    def __init__(self, sock: socket.socket, addr: str) -> None:
+        self.sock = sock
+        self.addr = addr
+        self.buf = b""
+        self.relay: list[bytes] = []  # frame lines from the other node for the next batch
+        self.malformed = 0
 
-    def _element(self) -> bytes:
+    def element(self, deadline: float) -> bytes:
+        """The next ``< ... >`` element (handshake only)."""
         while True:
-            start = self._buf.find(b"<")
-            end = self._buf.find(b">", start + 1)
+            start = self.buf.find(b"<")
+            end = self.buf.find(b">", start + 1)
             if start >= 0 and end > start:
-                elem = self._buf[start:end + 1]
-                self._buf = self._buf[end + 1:]
+                elem = self.buf[start:end + 1]
+                self.buf = self.buf[end + 1:]
                 return elem
+            self.recv(deadline)
+
+    def recv(self, deadline: float) -> None:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise TimeoutError(f"node at {self.addr}: no answer")
+        self.sock.settimeout(left)
+        try:
             chunk = self.sock.recv(65536)
-            if not chunk:
-                raise ConnectionError("the hub closed the connection")
-            self._buf += chunk
+        except TimeoutError:
+            raise TimeoutError(f"node at {self.addr}: no answer") from None
+        if not chunk:
+            raise ConnectionError(f"node at {self.addr} closed its bus connection")
+        self.buf += chunk
 
-    def _expect(self, what: bytes) -> None:
-        got = self._element()
-        if got != what:
-            raise ConnectionError(f"hub handshake: expected {what!r}, got {got!r}")
 
-    def send_many(self, frames: Iterable[tuple[int, bytes]]) -> None:
-        out = []
-        for fid, data in frames:
-            out.append(f"< send {fid:03X} {len(data)} {' '.join(f'{b:02X}' for b in data)} >"
-                       .encode())
-        self.sock.sendall(b"".join(out))
+class SimBus:
+    """A socketcand rawmode server for the lock-step run (module docstring).
 
-    def recv(self) -> tuple[int, bytes]:
-        """The next frame (blocking, with the socket timeout)."""
-        while True:
-            elem = self._element()
-            if not elem.startswith(b"< frame "):
-                if elem.startswith(b"< error"):
-                    log.warning("hub: %s", elem.decode(errors="replace"))
+    ``accept(n)`` takes ``n`` node connections and does the handshake (``< hi >``, ``< open
+    BUS >`` → ``< ok >``, ``< rawmode >`` → ``< ok >``); ``exchange(inputs, t_us, tick)``
+    writes one batch to every node and returns, per node connection, the frames it sent up to
+    and including its SimStepDone(tick). Nodes send ``< send ID LEN B0 .. >``; an element that
+    is anything else is counted (``malformed``) and dropped."""
+
+    def __init__(self, host: str = "127.0.0.1", port: int = 0, bus: str = "vcan0") -> None:
+        self.bus = bus
+        self._listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        self._listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self._listener.bind((host, port))
+        self._listener.listen(8)
+        self.host = host
+        self.peers: list[_Peer] = []
+        #: wall time spent (s): writing batches, in the idle hook, waiting for the answers
+        self.timing = {"send": 0.0, "idle": 0.0, "wait": 0.0}
+
+    @property
+    def port(self) -> int:
+        return int(self._listener.getsockname()[1])
+
+    @property
+    def malformed(self) -> int:
+        return sum(p.malformed for p in self.peers)
+
+    def accept(self, n: int = 2, timeout_s: float = 10.0) -> None:
+        deadline = time.monotonic() + timeout_s
+        while len(self.peers) < n:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise TimeoutError(f"only {len(self.peers)} of {n} nodes connected to the bus")
+            self._listener.settimeout(left)
+            try:
+                sock, addr = self._listener.accept()
+            except TimeoutError:
                 continue
-            parts = elem[8:-1].split()
-            fid = int(parts[0], 16)
-            data = bytes.fromhex(parts[2].decode()) if len(parts) > 2 else b""
-            return fid, data
+            sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            peer = _Peer(sock, f"{addr[0]}:{addr[1]}")
+            try:
+                self._handshake(peer, deadline)
+            except (OSError, TimeoutError, ConnectionError) as exc:
+                log.warning("bus: node at %s: handshake failed (%s)", peer.addr, exc)
+                sock.close()
+                continue
+            self.peers.append(peer)
+
+    def _handshake(self, peer: _Peer, deadline: float) -> None:
+        peer.sock.sendall(b"< hi >")
+        words = peer.element(deadline)[1:-1].split()
+        if words != [b"open", self.bus.encode()]:
+            peer.sock.sendall(b"< error expected open " + self.bus.encode() + b" >")
+            raise ConnectionError(f"expected '< open {self.bus} >', got {b' '.join(words)!r}")
+        peer.sock.sendall(b"< ok >")
+        words = peer.element(deadline)[1:-1].split()
+        if words != [b"rawmode"]:
+            peer.sock.sendall(b"< error expected rawmode >")
+            raise ConnectionError(f"expected '< rawmode >', got {b' '.join(words)!r}")
+        peer.sock.sendall(b"< ok >")
+
+    def exchange(self, inputs: list[tuple[int, bytes]], t_us: int, tick: int,
+                 timeout_s: float = 5.0,
+                 idle: Callable[[], None] | None = None) -> list[list[tuple[int, bytes]]]:
+        t0 = time.perf_counter()
+        secs, usecs = divmod(t_us, 1_000_000)
+        stamp = f"{secs}.{usecs:06d}"
+        batch = "".join([f"< frame {fid:03X} {stamp} {data.hex().upper()} >"
+                         for fid, data in inputs]).encode()
+        for peer in self.peers:
+            if peer.relay:
+                peer.sock.sendall(b"".join(peer.relay) + batch)
+                peer.relay = []
+            else:
+                peer.sock.sendall(batch)
+        t1 = time.perf_counter()
+        if idle is not None:
+            idle()  # work that needs no answer, while the nodes compute
+        t2 = time.perf_counter()
+        deadline = time.monotonic() + timeout_s
+        out = []
+        for peer in self.peers:
+            try:
+                frames = self._collect(peer, tick & 0xFFFFFFFF, deadline)
+            except TimeoutError:
+                raise TimeoutError(f"tick {tick}: no step done from the node at "
+                                   f"{peer.addr}") from None
+            if frames:
+                line = [f"< frame {fid:03X} {stamp} {data.hex().upper()} >".encode()
+                        for fid, data in frames]
+                for other in self.peers:
+                    if other is not peer:
+                        other.relay.extend(line)
+            out.append(frames)
+        timing = self.timing
+        timing["send"] += t1 - t0
+        timing["idle"] += t2 - t1
+        timing["wait"] += time.perf_counter() - t2
+        return out
+
+    def _collect(self, peer: _Peer, tick: int, deadline: float) -> list[tuple[int, bytes]]:
+        frames: list[tuple[int, bytes]] = []
+        done = False
+        while True:
+            buf = peer.buf
+            if b">" in buf:
+                parts = buf.split(b">")
+                peer.buf = parts.pop()
+                for part in parts:
+                    words = part.split(None, 4)  # '<', 'send', ID, LEN, 'B0 B1 ..'
+                    try:
+                        if words[0] != b"<" or words[1] != b"send" or len(words[2]) > 3:
+                            raise ValueError(part)
+                        fid = int(words[2], 16)
+                        data = bytes.fromhex(words[4].decode()) if len(words) > 4 else b""
+                        if len(data) != int(words[3]) or fid > 0x7FF:
+                            raise ValueError(part)
+                    except (ValueError, IndexError, UnicodeDecodeError):
+                        peer.malformed += 1
+                        log.warning("bus: node at %s sent %r: dropped", peer.addr,
+                                    part[:80] + b">")
+                        continue
+                    frames.append((fid, data))
+                    if fid in STEP_DONE and len(data) >= 4 and int.from_bytes(
+                            data[:4], "little") == tick:
+                        done = True
+            if done:
+                return frames
+            peer.recv(deadline)
 
     def close(self) -> None:
-        self.sock.close()
+        for peer in self.peers:
+            peer.sock.close()
+        self.peers = []
+        self._listener.close()
 
 
 class PlantIO(Protocol):
@@ -114,33 +240,39 @@ class PlantIO(Protocol):
         """Advance the physics by one period."""
 
 
-@dataclass
-class TickLog:
-    """Per-tick record kept for the report."""
-
-    t_s: float
-    frames: list[tuple[int, bytes]] = field(default_factory=list)
-
-
 class LockStep:
-    """Drives a plant and the two nodes through the hub in lock-step."""
+    """Drives a plant and the two nodes over a :class:`SimBus` in lock-step. ``on_frame`` gets
+    every node frame of a tick (in trace order) before the plant steps; ``idle`` runs each tick
+    right after the batch went out, while the nodes compute."""
 
-    def __init__(self, client: SocketcandClient, plant: PlantIO, period_ms: int = 20,
+    def __init__(self, bus: SimBus, plant: PlantIO, period_ms: int = 20,
                  trace_path: Path | None = None,
-                 on_frame: Callable[[int, bytes, float], None] | None = None) -> None:
-        self.client = client
+                 on_frame: Callable[[int, bytes, float], None] | None = None,
+                 idle: Callable[[], None] | None = None) -> None:
+        self.bus = bus
+        self.idle = idle
         self.plant = plant
         self.period_us = period_ms * 1000
         self.db = database()
-        self.e2e = E2EReceiver(self.db)
+        self.codec = Codec.of(self.db)
+        self.e2e = FastE2EReceiver(self.db)
         self.tick = 0
         self.rejected_inputs = 0
         self.on_frame = on_frame
         self._trace = trace_path.open("w") if trace_path else None
-        self._names = {m.frame_id: m for m in self.db.messages}
+        self._names = {m.frame_id: m.name for m in self.db.messages}
         self._sender = senders_by_id()
+        self._hexid = {fid: f"{fid:03X}#" for fid in self._names}
         self.host_tx = E2ESender(self.db)
         self._host_queue: list[tuple[int, bytes]] = []
+        self._trace_due: tuple[int, list[tuple[int, bytes]]] | None = None
+        self._timing = {"inputs": 0.0, "frames": 0.0, "plant": 0.0}
+
+    @property
+    def timing(self) -> dict[str, float]:
+        """Wall time (s) spent per part of the steps so far: the bus's ``send``, ``idle`` and
+        ``wait``, and ``inputs`` (plant frames), ``frames`` (node outputs), ``plant``."""
+        return self.bus.timing | self._timing
 
     @property
     def time_s(self) -> float:
@@ -154,51 +286,68 @@ class LockStep:
         if self._trace is None:
             return
         secs, usecs = divmod(t_us, 1_000_000)
-        for fid, data in frames:
-            self._trace.write(f"({secs}.{usecs:06d}) vcan0 {fid:03X}#{data.hex().upper()}\n")
+        head = f"({secs}.{usecs:06d}) vcan0 "
+        hexid = self._hexid
+        self._trace.write("".join([
+            f"{head}{hexid.get(fid) or f'{fid:03X}#'}{data.hex().upper()}\n"
+            for fid, data in frames]))
 
     def step(self, timeout_s: float = 5.0) -> None:
         self.tick += 1
-        t_us = self.tick * self.period_us
+        tick = self.tick
+        t_us = tick * self.period_us
+        t0 = time.perf_counter()
         inputs = self._host_queue + self.plant.inputs()
         self._host_queue = []
-        tick_msg = self.db.get_message_by_name("SimTick")
-        inputs.append((SIM_TICK, tick_msg.encode({"Tick": self.tick & 0xFFFFFFFF,
-                                                  "Time_us": t_us & 0xFFFFFFFF})))
-        self.client.send_many(inputs)
+        inputs.append((SIM_TICK, _TICK_FMT.pack(tick & 0xFFFFFFFF, t_us & 0xFFFFFFFF)))
+        t1 = time.perf_counter()
+        got = self.bus.exchange(inputs, t_us, tick, timeout_s, self._idle)
+        t2 = time.perf_counter()
         per_node: dict[int, list[tuple[int, bytes]]] = {1: [], 2: []}
-        done: set[int] = set()
-        deadline = time.monotonic() + timeout_s
-        while done != {1, 2}:
-            if time.monotonic() > deadline:
-                raise TimeoutError(f"tick {self.tick}: no step done from {({1, 2} - done)}")
-            fid, data = self.client.recv()
-            if fid in STEP_DONE:
-                d = self.db.decode_message(fid, data, decode_choices=False)
-                if d["Tick"] != self.tick & 0xFFFFFFFF:
-                    continue  # a late answer to an earlier tick (after a restart)
-                done.add(STEP_DONE[fid])
-                per_node[STEP_DONE[fid]].append((fid, data))
-                continue
-            n = self._sender.get(fid, 0)
-            if n in per_node:
-                per_node[n].append((fid, data))
+        sender = self._sender
+        for received in got:
+            for fid, data in received:
+                n = STEP_DONE.get(fid)
+                if n is not None:
+                    if len(data) >= 4 and int.from_bytes(data[:4], "little") != tick & 0xFFFFFFFF:
+                        continue  # a late answer to an earlier tick (after a restart)
+                    per_node[n].append((fid, data))
+                    continue
+                n = sender.get(fid, 0)
+                if n in per_node:
+                    per_node[n].append((fid, data))
         frames = per_node[1] + per_node[2]
-        self._write(t_us, inputs + frames)
+        self._trace_due = (t_us, inputs + frames)  # written while the nodes compute the next
+        names = self._names
+        t_s = t_us / 1e6
         for fid, data in frames:
-            msg = self._names.get(fid)
-            if msg is None:
+            name = names.get(fid)
+            if name is None:
                 continue
             if 0x700 <= fid < 0x720:  # node outputs to the plant: E2E protected
-                if self.e2e.receive((fid, data)) not in (Verdict.OK, Verdict.INITIAL):
+                if self.e2e.receive((fid, data)) not in _ACCEPTED:
                     self.rejected_inputs += 1
                     continue
-                self.plant.apply(msg.name, self.db.decode_message(fid, data,
-                                                                  decode_choices=False))
+                self.plant.apply(name, self.codec.decode(fid, data))
             if self.on_frame is not None:
-                self.on_frame(fid, data, t_us / 1e6)
+                self.on_frame(fid, data, t_s)
+        t3 = time.perf_counter()
         self.plant.advance(self.period_us / 1e6)
+        timing = self._timing
+        timing["inputs"] += t1 - t0
+        timing["frames"] += t3 - t2
+        timing["plant"] += time.perf_counter() - t3
+
+    def _idle(self) -> None:
+        if self._trace_due is not None:
+            self._write(*self._trace_due)
+            self._trace_due = None
+        if self.idle is not None:
+            self.idle()
 
     def close(self) -> None:
+        if self._trace_due is not None:
+            self._write(*self._trace_due)
+            self._trace_due = None
         if self._trace is not None:
             self._trace.close()

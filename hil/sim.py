@@ -1,6 +1,7 @@
 """``ringclimb sim``: a whole climb in the loop.
 
-A hub, the two firmware nodes (``ringfw --clock sim``), the plant and the oracles run in lock-step;
+The two firmware nodes (``ringfw --clock sim``, connected to the runner's own socketcand bus,
+:class:`hil.runner.SimBus`), the plant and the oracles run in lock-step;
 the host sends the commands over CAN; a progress bar while it runs; at the end a summary table,
 and in the output folder ``report.json``, ``report.md``, ``trace.log`` (candump format,
 simulated time) and plots.
@@ -23,16 +24,16 @@ from typing import Any
 
 import numpy as np
 
-from hil.hub import Hub, HubConfig
 from hil.oracles import Oracles
 from hil.plant_bus import PlantBus
 from hil.reference.ik import neutral_height_range
 from hil.robot import DEFAULT_ROBOT
-from hil.runner import LockStep, SocketcandClient
+from hil.runner import LockStep, SimBus
 from hil.scenario import Scenario, ScenarioError, list_scenarios, load_scenario
+from hil.simcodec import FastTelemetryDecoder
 from host.params import PARAM_IDS
 from host.seriallink import SerialLink
-from host.telemetry import FaultReport, Heartbeat, ParamReply, TelemetryDecoder
+from host.telemetry import FaultReport, Heartbeat, ParamReply, split_name
 from protocol.db import database
 from protocol.e2e import E2ESender
 from protocol.enums import NodeState
@@ -95,7 +96,8 @@ class SimResult:
 
 
 class Simulation:
-    """One scenario in the loop: hub, both firmware nodes, the plant, the oracles."""
+    """One scenario in the loop: the runner's bus, both firmware nodes, the plant, the
+    oracles."""
 
     def __init__(self, scenario: Scenario, out: Path | None, realtime: bool = False,
                  progress: bool = True) -> None:
@@ -105,6 +107,7 @@ class Simulation:
         self.progress = progress
         self.reached_mm = 0.0
         self.full_cycle_ascents_mm: list[float] = []
+        self.lockstep: LockStep | None = None  # the last run's (its timing: hil.bench_sim)
 
     def run(self) -> SimResult:
         fw = firmware_path()
@@ -112,8 +115,8 @@ class Simulation:
             raise FileNotFoundError(f"{fw} not found: run `make firmware` first")
         params = firmware_params(self.sc)
         t_wall0 = time.perf_counter()
-        hub = Hub(HubConfig(host="127.0.0.1", port=0)).start()
-        spec = f"socketcand:127.0.0.1:{hub.port}:vcan0"
+        bus = SimBus("127.0.0.1", 0, "vcan0")
+        spec = f"socketcand:127.0.0.1:{bus.port}:vcan0"
         procs = []
         consoles: dict[int, str] = {}
         for n in (1, 2):
@@ -126,7 +129,8 @@ class Simulation:
             for n, path in consoles.items():
                 print(f"node {n} console: {path}", flush=True)
         try:
-            return self._run(hub, consoles, params, t_wall0)
+            bus.accept(2, timeout_s=10.0)
+            return self._run(bus, consoles, params, t_wall0)
         finally:
             for p in procs:
                 p.terminate()
@@ -135,31 +139,46 @@ class Simulation:
                     p.wait(5)
                 except subprocess.TimeoutExpired:
                     p.kill()
-            hub.stop()
+            bus.close()
 
-    def _run(self, hub: Hub, consoles: dict[int, str], params: dict[str, int],
+    def _run(self, simbus: SimBus, consoles: dict[int, str], params: dict[str, int],
              t_wall0: float) -> SimResult:
         sc = self.sc
         db = database()
-        deadline = time.monotonic() + 10.0
-        client = None
-        while client is None:
-            try:
-                client = SocketcandClient("127.0.0.1", hub.port, "vcan0")
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise
-                time.sleep(0.05)
-        time.sleep(0.3)  # both nodes connected
         plant = sc.build_plant()
         bus = PlantBus(plant)
         oracles = Oracles(sc.robot)
-        decoder = TelemetryDecoder(db)
+        decoder = FastTelemetryDecoder(db)
         state: dict[str, Any] = {"node1": NodeState.BOOT, "faults": [], "param_errors": []}
+        # only these produce objects the oracles or the run's state look at; the others are
+        # length-checked as the decoder would
+        used = {"Heartbeat_N1", "FaultReport", "ParamReply", "Centring", "IkPose", "IkLegs"}
+        wanted = {m.frame_id for m in db.messages
+                  if m.name in used or split_name(m.name)[0] in used}
+        lengths = {m.frame_id: (m.name, m.length) for m in db.messages}
+        # The oracles' sets are checked while the nodes compute the next tick (the runner's
+        # idle hook): the same checks with the same simulated times, off the critical path.
+        oracle_ids = {m.frame_id for m in db.messages
+                      if split_name(m.name)[0] in ("Centring", "IkPose", "IkLegs")}
+        pending: list[tuple[int, bytes, float]] = []
+
+        def check_pending() -> None:
+            for fid, data, t in pending:
+                for obj in decoder.decode(fid, data, t):
+                    oracles.feed(obj, t)
+            pending.clear()
+            bus.idle()  # the plant's invariants of the last tick, likewise
 
         def on_frame(fid: int, data: bytes, t: float) -> None:
+            if fid not in wanted:
+                name, length = lengths[fid]
+                if len(data) != length:
+                    raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
+                return
+            if fid in oracle_ids:
+                pending.append((fid, data, t))
+                return
             for obj in decoder.decode(fid, data, t):
-                oracles.feed(obj, t)
                 if isinstance(obj, Heartbeat) and obj.node == 1:
                     state["node1"] = obj.state
                 elif isinstance(obj, FaultReport):
@@ -168,8 +187,9 @@ class Simulation:
                     state["param_errors"].append(f"node {obj.node} param {obj.param_id}: "
                                                  f"{obj.status!s}")
 
-        ls = LockStep(client, bus, sc.control.period_ms,
-                      self.out / "trace.log" if self.out else None, on_frame)
+        ls = LockStep(simbus, bus, sc.control.period_ms,
+                      self.out / "trace.log" if self.out else None, on_frame, check_pending)
+        self.lockstep = ls
         # the scenario's firmware parameters, to both nodes, before anything moves
         req = db.get_message_by_name("ParamRequest")
         for k, (name, value) in enumerate(params.items()):
@@ -233,21 +253,22 @@ class Simulation:
                     bar.update(1)
                 if self.realtime:
                     time.sleep(sc.control.period_ms / 1000.0)
-                truth = plant.truth()
-                self.reached_mm = max(self.reached_mm, (truth.s_m[0] - start.s_m[0]) * 1e3)
-                a_open = truth.clamp_fraction[0] < 1.0
+                s_a = plant.ring_s(0)  # the full truth() only for the records
+                self.reached_mm = max(self.reached_mm, (s_a - start.s_m[0]) * 1e3)
+                a_open = plant.clamps[0].fraction < 1.0
                 if a_was_open and not a_open:
                     cycles += 1
-                    cycle_s.append(truth.s_m[0])
+                    cycle_s.append(s_a)
                 a_was_open = a_open
                 if ls.tick % 10 == 0:
+                    truth = plant.truth()
                     records.append(Record(
                         t, [float(x) * 1e3 for x in truth.leg_lengths_m],
                         [float(v) for v in truth.p[0]], [float(v) for v in truth.p[1]],
                         [1.0 - f for f in truth.clamp_fraction],
                         [e * 1e3 for e in truth.centring_error_m], state["node1"].name))
                 halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
-                if truth.fallen:
+                if plant.fallen:
                     break
                 if halted and (not queue or queue[0].command != "resume"):
                     halted_since = t if halted_since is None else halted_since
@@ -267,7 +288,7 @@ class Simulation:
             if serial_link is not None:
                 serial_link.close()
             ls.close()
-            client.close()
+        check_pending()
         # climbing cycles only (homing and descents move down), and only full ones: not the
         # first (it starts from the placement height) nor the last (it stops at the target)
         climbing = [float(a) for a in np.diff(cycle_s) * 1e3 if a > 0]

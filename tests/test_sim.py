@@ -1,4 +1,4 @@
-"""A climb in the loop, run as a user runs it (`ringclimb sim`): hub + both firmware nodes +
+"""A climb in the loop, run as a user runs it (`ringclimb sim`): both firmware nodes +
 plant + oracles, lock-step over the bus; then the report, the trace and the plots.
 
 It runs in a child process: the plots' image libraries do not belong in the sanitizer-preloaded

@@ -120,9 +120,10 @@ class LegActuators:
         if sp is None or not enable or blocked:
             self.at_stop = self._at_stop()
             return False
-        target = np.clip(sp, self.stop_min_m, self.stop_max_m)
+        # np.minimum/np.maximum: what np.clip computes, without its per-call overhead
+        target = np.minimum(np.maximum(sp, self.stop_min_m), self.stop_max_m)
         vmax = self.speed_m_s * dt_us * 1e-6
-        delta = np.clip(target - self.position_m, -vmax, vmax)
+        delta = np.minimum(np.maximum(target - self.position_m, -vmax), vmax)
         if self.stalled.any():
             delta = np.where(self.stalled, 0.0, delta)
         if not delta.any():

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from hil.plant.native import FK_REASONS, FKKernel, Native
 from hil.reference.fk import FKConfig, fk
 from hil.robot import Robot
 
@@ -72,7 +73,8 @@ class PoseSolver:
     frame, ``moving`` joints in the moving ring's frame, both ``(6, 3)`` metres)."""
 
     def __init__(self, robot: Robot, *, use_reference: bool = False, tol_m: float = 1e-9,
-                 max_iter: int = 12, max_step_m: float = 0.02, max_step_deg: float = 5.0) -> None:
+                 max_iter: int = 12, max_step_m: float = 0.02, max_step_deg: float = 5.0,
+                 native: Native | None = None) -> None:
         self.robot = robot
         self.base = robot.a_m
         self.moving = robot.b_m
@@ -86,6 +88,9 @@ class PoseSolver:
         # sign of det J where the last solve ended; 0 = unknown (computed at the seed). The plant
         # calls reset() when the seed does not come from this solver's previous solution.
         self._last_det_sign = 0.0
+        # the same Newton in C (hil.plant.native), unless the reference solver is asked for
+        self._fk = None if native is None or use_reference else FKKernel(native, self.base,
+                                                                         self.moving)
 
     def reset(self) -> None:
         """Forget the previous solution (a new seed: the determinant sign is taken there)."""
@@ -98,6 +103,8 @@ class PoseSolver:
     def solve(self, L: FloatArray, p0: FloatArray, R0: FloatArray) -> FKSolution:
         if self.use_reference:
             return self._solve_reference(L, p0, R0)
+        if self._fk is not None:
+            return self._solve_native(L, p0, R0)
         p, R = p0.copy(), R0.copy()
         J = np.empty((6, 6))
         det0 = self._last_det_sign  # sign of det J at the previous solution (the seed's side)
@@ -137,6 +144,19 @@ class PoseSolver:
         if 0.5 * (float(np.vdot(R, R0)) - 1.0) < self.max_step_cos:  # vdot = trace(R R0ᵀ)
             return FKSolution(p0, R0, it, res, False, "turned too far in one step")
         return FKSolution(p, R, it, res, True)
+
+    def _solve_native(self, L: FloatArray, p0: FloatArray, R0: FloatArray) -> FKSolution:
+        assert self._fk is not None
+        status, p, R, it, res, det = self._fk.solve(L, p0, R0, self.rho, self.tol_m,
+                                                    self.max_iter, self.max_step_m,
+                                                    self.max_step_cos, self._last_det_sign)
+        self._last_det_sign = det
+        if status == 0:
+            return FKSolution(p, R, it, res, True)
+        reason = FK_REASONS[status]
+        if status == 2:
+            reason = f"no convergence (residual {res:.3g} m)"
+        return FKSolution(p0, R0, it, res, False, reason)
 
     def _solve_reference(self, L: FloatArray, p0: FloatArray, R0: FloatArray) -> FKSolution:
         cfg = FKConfig(max_iter=self.max_iter, tol_m=self.tol_m, max_distance_m=self.max_step_m,

@@ -31,9 +31,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hil.plant import native as plant_native
 from hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig, LegFaultHook
 from hil.plant.invariants import InvariantMonitor, TickState, Violation
 from hil.plant.kinematics import PoseSolver, swapped
+from hil.plant.native import PlantKernels, PoseBuffer
 from hil.plant.params import param
 from hil.plant.sensors import SensorConfig, UltrasonicModel
 from hil.plant.structures import LocalTube, Structure, ring_frame_on
@@ -86,6 +88,7 @@ class PlantConfig:
     reanchor_mm: float = 10.0  # re-anchor a ring's local model when its section moves this far
     gap_samples: int = 72  # points on a ring's inner circle for the contact check (+ parabola)
     check_invariants: bool = True
+    native: bool = True  # the compiled hot paths (hil.plant.native) when built; else Python
 
 
 @dataclass(frozen=True)
@@ -167,6 +170,7 @@ class _RingGeometry:
     gap: float | None = None
     pad_gaps: tuple[float, ...] | None = None
     ranges: list[float | None] = field(default_factory=lambda: [None, None, None])
+    pose: PoseBuffer | None = None  # p, R for the compiled kernels (native plants)
 
 
 @dataclass(frozen=True)
@@ -194,19 +198,25 @@ class Plant:
         self.robot = robot = cfg.robot
         self.rng = np.random.default_rng(seed)
         self.seed = seed
-        self.sensors = UltrasonicModel(robot, cfg.sensors)
+        self.native = plant_native.load() if cfg.native else None
+        self.sensors = UltrasonicModel(robot, cfg.sensors, self.native)
         self.schedules = (self.sensors.schedule(RING_A), self.sensors.schedule(RING_B))
         use_ref = cfg.fk_solver == "reference"
         if cfg.fk_solver not in ("fast", "reference"):
             raise ValueError(f"fk_solver must be 'fast' or 'reference', got {cfg.fk_solver!r}")
-        self._solvers = (PoseSolver(robot, use_reference=use_ref),
-                         PoseSolver(swapped(robot), use_reference=use_ref))
+        self._solvers = (PoseSolver(robot, use_reference=use_ref, native=self.native),
+                         PoseSolver(swapped(robot), use_reference=use_ref, native=self.native))
         self._reanchor_m = cfg.reanchor_mm * 1e-3
         psi = 2.0 * np.pi * np.arange(cfg.gap_samples) / cfg.gap_samples
         self._circle = np.stack([np.cos(psi), np.sin(psi)])  # (2, n)
         pad = np.deg2rad(np.asarray(cfg.clamps.pad_angles_deg, dtype=np.float64))
         self._pad_dirs = np.stack([np.cos(pad), np.sin(pad), np.zeros_like(pad)], axis=1)
         self._inner_m = robot.ring_inner_radius_um * UM
+        # the compiled per-tick kernels (hil.plant.native); None: the Python reference
+        self._k = None if self.native is None else PlantKernels(
+            self.native, self.sensors, self._circle, self._pad_dirs, self._inner_m)
+        self._k_solvers = None if self._k is None or use_ref else tuple(
+            self._k.add_solver(s.base, s.moving) for s in self._solvers)
 
         # initial pose: A on the centre line, B above it (StartPose), legs on the feedback grid
         start = cfg.start
@@ -235,15 +245,18 @@ class Plant:
             raise ValueError(f"no start pose for legs {legs0}: {sol.reason}")
         self.legs = LegActuators(robot, cfg.legs, legs0, fault_hook)
         self.clamps = (Clamp(cfg.clamps, closed=True), Clamp(cfg.clamps, closed=True))
+        self._contact_cache: list[tuple[int, tuple[float, ...], tuple[bool, ...]] | None] = [
+            None, None]
         self._rings = [self._new_geometry(pA, RA), self._new_geometry(pA + RA @ sol.p, RA @ sol.R)]
 
         self.t_us = 0
         self.tick = 0
         self.fallen = False
         self.monitor = InvariantMonitor(robot, cfg.legs.deadband_um * UM)
+        self._invariants_due = False
         self._kin_error = ""
         self._legs_enabled = True
-        self._last_rel: tuple[int, int, FloatArray, FloatArray] | None = None
+        self._last_rel: tuple[int, int, FloatArray | None, FloatArray | None] | None = None
         self._moved_by_hand = False
         self.fk_iterations = 0
         n = self.sensors.n_sensors
@@ -268,11 +281,25 @@ class Plant:
     def _new_geometry(self, p: FloatArray, R: FloatArray) -> _RingGeometry:
         _, s = self.structure.cross_section(p, R)
         g = _RingGeometry(p=p, R=R, tube=self.structure.local_tube(float(s)))
+        if self._k is not None:
+            g.pose = PoseBuffer()
+            g.pose.set(p, R)
         self._update_section(g)
         return g
 
     def _update_section(self, g: _RingGeometry) -> None:
         """Solve ``(C(u) − p)·z = 0`` on the local model; re-anchor when ``|u|`` is large."""
+        if self._k is not None and g.pose is not None:
+            for attempt in range(8):
+                res = self._k.section(g.tube, g.pose, g.u)
+                if res is None:
+                    break  # a structure the kernels do not know: the Python below
+                g.u, x, y = res
+                if abs(g.u) <= self._reanchor_m or attempt == 7:
+                    g.section = np.array([x, y])
+                    return
+                g.tube = self.structure.local_tube(g.tube.s0 + g.u)
+                g.u = 0.0
         for attempt in range(8):
             tube = g.tube
             z = g.R[:, 2]
@@ -297,13 +324,16 @@ class Plant:
         local = g.R.T @ (c - g.p)
         g.section = local[:2]
 
-    def _set_pose(self, r: int, p: FloatArray, R: FloatArray) -> None:
+    def _set_pose(self, r: int, p: FloatArray, R: FloatArray, polar: bool = True) -> None:
         g = self._rings[r]
         # One Newton-Schulz polar step keeps R orthonormal to rounding: without it the error of
         # the held ring's R (R Rᵀ ≠ I) enters the free ring's pose at every tick and compounds
-        # at every change of roles.
-        R = 0.5 * R @ (3.0 * np.eye(3) - R.T @ R)
+        # at every change of roles. (polar=False: the caller's kernel did it.)
+        if polar:
+            R = 0.5 * R @ (3.0 * np.eye(3) - R.T @ R)
         g.p, g.R = p, R
+        if g.pose is not None:
+            g.pose.set(p, R)
         g.gap = None
         g.pad_gaps = None
         g.ranges = [None] * self.sensors.n_sensors
@@ -311,6 +341,10 @@ class Plant:
 
     def _gap(self, r: int) -> float:
         g = self._rings[r]
+        if g.gap is None and self._k is not None and g.pose is not None:
+            v = self._k.ring_gap(g.tube, g.pose)
+            if v is not None:
+                g.gap = v - self.structure.roughness_amplitude
         if g.gap is None:
             pts = g.p[:, None] + self._inner_m * (g.R[:, :2] @ self._circle)  # (3, n)
             d = g.tube.signed_distance(pts.T, bark=False)
@@ -327,6 +361,8 @@ class Plant:
         """Distance from each pad's rest position (ring inner edge) to the surface along the
         pad (m; NaN: the pad misses the structure)."""
         g = self._rings[r]
+        if g.pad_gaps is None and self._k is not None and g.pose is not None:
+            g.pad_gaps = self._k.pad_gaps(g.tube, g.pose)
         if g.pad_gaps is None:
             e = self._pad_dirs @ g.R.T  # (3 pads, 3)
             q = g.p + self._inner_m * e
@@ -337,7 +373,14 @@ class Plant:
         c = self.clamps[r]
         if c.travel_us == 0:
             return (False,) * len(self._pad_dirs)
-        return c.contacts(self._pad_gaps(r))
+        gaps = self._pad_gaps(r)
+        # asked several times a tick: cached while the clamp and the pad gaps stay the same
+        hit = self._contact_cache[r]
+        if hit is not None and hit[0] == c.travel_us and hit[1] is gaps:
+            return hit[2]
+        out = c.contacts(gaps)
+        self._contact_cache[r] = (c.travel_us, gaps, out)
+        return out
 
     def _holding(self, r: int) -> bool:
         return all(self._contacts(r))
@@ -345,9 +388,14 @@ class Plant:
     def _range(self, r: int, k: int) -> float:
         g = self._rings[r]
         v = g.ranges[k]
+        if v is None and self._k is not None and g.pose is not None:
+            cfg = self.sensors.config
+            bark = self.structure.roughness_amplitude > 0.0
+            v = self._k.sensor_range(g.tube, g.pose, k, cfg.model == "beam_axis",
+                                     1 if bark else 2, bark or cfg.interior_always)
         if v is None:
             v = self.sensors.true_range(g.tube, g.p, g.R, k)
-            g.ranges[k] = v
+        g.ranges[k] = v
         return v
 
     # ---- stepping ---------------------------------------------------------------------------
@@ -364,9 +412,14 @@ class Plant:
 
     def step_us(self, dt_us: int, leg_setpoints_m: ArrayLike | None = None,
                 clamp_release: Sequence[bool] = (False, False),
-                legs_enabled: bool = True) -> PlantOutputs:
+                legs_enabled: bool = True, defer_invariants: bool = False) -> PlantOutputs:
+        """One period. ``defer_invariants``: this tick's invariant check is left to
+        :meth:`check_invariants_now` (the lock-step runner calls it while the nodes compute);
+        it runs at the latest when the next step starts, so every tick is checked on its own
+        state, and the outputs then carry no ``new_violations``."""
         if dt_us <= 0:
             raise ValueError(f"dt must be positive, got {dt_us} µs")
+        self.check_invariants_now()
         sp = None if leg_setpoints_m is None else np.asarray(leg_setpoints_m,
                                                              dtype=np.float64).reshape(6)
         t0, t1 = self.t_us, self.t_us + dt_us
@@ -392,12 +445,26 @@ class Plant:
         self._last_events = events
         new: tuple[Violation, ...] = ()
         if self.config.check_invariants:
-            new = tuple(self.monitor.update(self.tick_state()))
+            self._invariants_due = True
+            if not defer_invariants:
+                new = self.check_invariants_now()
         return self.outputs(events, new)
+
+    def check_invariants_now(self) -> tuple[Violation, ...]:
+        """Run the invariant check of the current tick if it is still due (see
+        :meth:`step_us`); returns the episodes that start at this tick."""
+        if not self._invariants_due:
+            return ()
+        self._invariants_due = False
+        return tuple(self.monitor.update(self.tick_state()))
 
     def _place_free(self, base: int, lengths_before: FloatArray) -> None:
         free = 1 - base
         gb, gf = self._rings[base], self._rings[free]
+        if self._k is not None and self._k_solvers is not None and gb.pose is not None \
+                and gf.pose is not None:
+            self._place_free_native(base, lengths_before)
+            return
         p_rel = gb.R.T @ (gf.p - gb.p)
         R_rel = gb.R.T @ gf.R
         # Seed with a constant-velocity prediction from the previous tick's move (when the same
@@ -405,7 +472,8 @@ class Plant:
         p_seed, R_seed = p_rel, R_rel
         prev = self._last_rel
         solver = self._solvers[base]
-        if prev is not None and prev[0] == base and prev[1] == self.tick - 1:
+        if prev is not None and prev[0] == base and prev[1] == self.tick - 1 \
+                and prev[2] is not None and prev[3] is not None:
             p_seed = 2.0 * p_rel - prev[2]
             R_seed = (R_rel @ prev[3].T) @ R_rel
         if prev is None or prev[0] != base or self._moved_by_hand:
@@ -421,6 +489,37 @@ class Plant:
             self.legs.restore(lengths_before)
             return
         self._set_pose(free, gb.p + gb.R @ sol.p, gb.R @ sol.R)
+
+    def _place_free_native(self, base: int, lengths_before: FloatArray) -> None:
+        """:meth:`_place_free` in the compiled kernel (same seed, solver and polar step)."""
+        assert self._k is not None and self._k_solvers is not None
+        free = 1 - base
+        gb, gf = self._rings[base], self._rings[free]
+        assert gb.pose is not None and gf.pose is not None
+        prev = self._last_rel
+        solver = self._solvers[base]
+        use_prev = prev is not None and prev[0] == base and prev[1] == self.tick - 1
+        if prev is None or prev[0] != base or self._moved_by_hand:
+            solver.reset()
+            self._moved_by_hand = False
+        status, it, res, det = self._k.place_free(
+            self._k_solvers[base], gb.pose, gf.pose, use_prev, self.legs.position_m,
+            solver.rho, solver.tol_m, solver.max_iter, solver.max_step_m, solver.max_step_cos,
+            solver._last_det_sign)
+        solver._last_det_sign = det
+        self.fk_iterations += it
+        self._last_rel = (base, self.tick, None, None)  # the relative pose: in the kernels
+        if status != 0:
+            reason = plant_native.FK_REASONS[status]
+            if status == 2:
+                reason = f"no convergence (residual {res:.3g} m)"
+            self._kin_error = reason
+            log.debug("t = %.3f s: forward kinematics failed (%s): leg step undone",
+                      self.t_us * 1e-6, reason)
+            self.legs.restore(lengths_before)
+            return
+        p, R = self._k.free_pose
+        self._set_pose(free, p, R, polar=False)
 
     def _fire(self, t0: int, t1: int) -> tuple[SensorEvent, ...]:
         out = []
@@ -489,6 +588,12 @@ class Plant:
             section_m=np.stack([a.section, b.section]), centring_error_m=self.centring_errors(),
             gap_m=(self._gap(0), self._gap(1)), fallen=self.fallen,
         )
+
+    def ring_s(self, r: int) -> float:
+        """Centre-line parameter of ring ``r``'s section (``truth().s_m[r]``, without the rest
+        of the truth)."""
+        g = self._rings[r]
+        return g.tube.s0 + g.u
 
     def exact_section(self, r: int) -> tuple[FloatArray, float]:
         """The structure's centre in ring ``r``'s plane from the exact centre line (not the

@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from hil.plant.native import ConeKernel, Native
 from hil.plant.params import param
 from hil.plant.structures import LocalTube
 from hil.robot import UM, Robot
@@ -137,7 +138,8 @@ def _cross3(a: FloatArray, b: FloatArray) -> FloatArray:
 class UltrasonicModel:
     """The sensors of one robot (both rings share the geometry); stateless apart from constants."""
 
-    def __init__(self, robot: Robot, config: SensorConfig | None = None) -> None:
+    def __init__(self, robot: Robot, config: SensorConfig | None = None,
+                 native: Native | None = None) -> None:
         self.robot = robot
         self.config = config or SensorConfig()
         cfg = self.config
@@ -155,6 +157,10 @@ class UltrasonicModel:
         self._boundary_rough = _cone_rays(self.half_angle_rad, n_rough, step)[0]
         self.noise_m = cfg.noise_mm * 1e-3
         self.quantum_m = cfg.quantum_mm * 1e-3
+        # the compiled ranges (hil.plant.native), or None: the Python below
+        self.native = native
+        self._cone = None if native is None else ConeKernel(
+            native, self._interior, self._boundary_rough, self._boundary, self.cos_half)
 
     @property
     def n_sensors(self) -> int:
@@ -178,7 +184,14 @@ class UltrasonicModel:
         q, b = self.apex_and_axis(p, R, k)
         if (model or self.config.model) == "beam_axis":
             steps = 1 if tube.structure.roughness_amplitude > 0.0 else 2
+            if self.native is not None:
+                return float(self.native.ray_hit(tube, q, b[None, :], steps)[0])
             return float(tube.ray_hit(q, b[None, :], newton_steps=steps)[0])
+        if self._cone is not None:
+            rough = tube.structure.roughness_amplitude > 0.0 or self.config.interior_always
+            v = self._cone.range(tube, q, b, R[:, 2], rough)
+            if v is not None:
+                return v
         return self._cone_range(tube, q, b, R[:, 2])
 
     def _cone_range(self, tube: LocalTube, q: FloatArray, b: FloatArray, z: FloatArray) -> float:

@@ -69,6 +69,9 @@ static void can_io_drop(can_io_t *io, uint64_t now_ms, const char *why)
     io->fd = -1;
     io->ready = false;
     io->stage = 0;
+    io->dropped_tx += io->txframes;
+    io->txlen = 0;
+    io->txframes = 0;
     sc_scanner_init(&io->scan);
     io->retry_at_ms = now_ms + RECONNECT_MS;
 }
@@ -294,10 +297,30 @@ int can_io_send(can_io_t *io, uint32_t id, const uint8_t *data, uint8_t len)
     memcpy(f.data, data, len);
     char buf[96];
     int n = sc_format_send(&f, buf, sizeof buf);
-    if (n < 0 || can_io_write_all(io->fd, buf, (size_t)n) != 0) {
+    if (n < 0) {
         io->dropped_tx++;
-        can_io_drop(io, 0, "write failed");
         return -1;
     }
+    if (io->txlen + (size_t)n > sizeof io->txbuf && can_io_flush(io) != 0) {
+        io->dropped_tx++;
+        return -1;
+    }
+    memcpy(io->txbuf + io->txlen, buf, (size_t)n);
+    io->txlen += (size_t)n;
+    io->txframes++;
+    return 0;
+}
+
+int can_io_flush(can_io_t *io)
+{
+    if (io->txlen == 0) {
+        return 0;
+    }
+    if (io->fd < 0 || can_io_write_all(io->fd, io->txbuf, io->txlen) != 0) {
+        can_io_drop(io, 0, "write failed"); /* counts the frames held as dropped */
+        return -1;
+    }
+    io->txlen = 0;
+    io->txframes = 0;
     return 0;
 }

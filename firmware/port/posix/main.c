@@ -236,6 +236,7 @@ int main(int argc, char **argv)
             console_slot = nfd++;
         }
         if (app.have_can) {
+            (void)can_io_flush(&app.can); /* what the last pass sent, in one write */
             int fd = can_io_service(&app.can, t);
             if (fd >= 0) {
                 pfd[nfd].fd = fd;

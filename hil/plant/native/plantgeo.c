@@ -1,0 +1,671 @@
+/* Compiled hot paths of the HIL plant (hil/plant), float64.
+ *
+ * This is simulator code, not firmware: it uses double and libm freely. Each function is a
+ * line-by-line translation of a Python reference that stays in the tree and is what the tests
+ * compare against (tests/test_plant_native.py):
+ *
+ *   pg_signed_distance  hil.plant.structures.LocalTube.signed_distance
+ *   pg_ray_hit          hil.plant.structures.LocalTube.ray_hit (cylinder hit + refine_hit)
+ *   pg_cone_range       hil.plant.sensors.UltrasonicModel._cone_range
+ *   pg_ring_gap         hil.plant.plant.Plant._gap (before the bark bound is subtracted)
+ *   pg_fk_solve         hil.plant.kinematics.PoseSolver.solve
+ *
+ * A local tube is passed as one array of doubles (layout PG_* below, written by
+ * hil/plant/native.py): c0, t0, k0, n1, n2 (3 each), r0, dr0, s0, k0.k0, smooth flag,
+ * number of bark modes, then the modes as amp[n], m[n], kz[n], phase[n].
+ * Matrices are row-major 3x3; ray and point arrays are (n, 3) row-major.
+ */
+#include <math.h>
+#include <stddef.h>
+
+#define PG_C0 0
+#define PG_T0 3
+#define PG_K0 6
+#define PG_N1 9
+#define PG_N2 12
+#define PG_R0 15
+#define PG_DR0 16
+#define PG_S0 17
+#define PG_KK 18
+#define PG_SMOOTH 19
+#define PG_NMODES 20
+#define PG_MODES 21
+
+int pg_abi_version(void);
+void pg_signed_distance(const double *tube, const double *x, int n, int bark, double *out);
+void pg_ray_hit(const double *tube, const double *q, int q_per_ray, const double *D, int n,
+                int newton_steps, double *out);
+double pg_cone_range(const double *tube, const double *q, const double *b, const double *z,
+                     const double *interior, int n_interior, const double *boundary_rough,
+                     int n_boundary_rough, const double *boundary, int n_boundary,
+                     double cos_half, int rough);
+double pg_ring_gap(const double *tube, const double *p, const double *R, const double *circle,
+                   int n, double inner);
+int pg_fk_solve(const double *base, const double *moving, double rho, const double *L,
+                const double *p0, const double *R0, double tol, int max_iter, double max_step,
+                double max_step_cos, double *det_sign, double *p_out, double *R_out,
+                int *iterations, double *residual);
+
+int pg_abi_version(void) { return 1; }
+
+static inline double dot3(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void radial(const double *tube, const double *x, double *u_out, double *rv, double *rho)
+{
+    const double *c0 = tube + PG_C0, *t0 = tube + PG_T0, *k0 = tube + PG_K0;
+    double w[3] = {x[0] - c0[0], x[1] - c0[1], x[2] - c0[2]};
+    double u0 = dot3(w, t0);
+    double kk = tube[PG_KK];
+    double u;
+    if (kk == 0.0) {
+        u = u0;
+        for (int i = 0; i < 3; ++i) {
+            rv[i] = w[i] - u0 * t0[i];
+        }
+    } else {
+        double wk = dot3(w, k0);
+        double u2 = u0 * u0;
+        double den = 1.0 + 1.5 * kk * u2 - wk;
+        if (!(den >= 0.2)) {
+            den = isnan(den) ? den : 0.2; /* np.maximum keeps a NaN */
+        }
+        u = u0 + u0 * (wk - 0.5 * kk * u2) / den;
+        for (int i = 0; i < 3; ++i) {
+            rv[i] = w[i] - u * (t0[i] + 0.5 * u * k0[i]);
+        }
+    }
+    *u_out = u;
+    *rho = sqrt(dot3(rv, rv));
+}
+
+static double surface_radius(const double *tube, double u, const double *rv)
+{
+    double r = tube[PG_R0] + tube[PG_DR0] * u;
+    int n = (int)tube[PG_NMODES];
+    if (n > 0) {
+        const double *amp = tube + PG_MODES, *m = amp + n, *kz = m + n, *ph = kz + n;
+        double phi = atan2(dot3(rv, tube + PG_N2), dot3(rv, tube + PG_N1));
+        double s = tube[PG_S0] + u;
+        double acc = 0.0;
+        for (int k = 0; k < n; ++k) {
+            acc += cos(phi * m[k] + s * kz[k] + ph[k]) * amp[k];
+        }
+        r += acc;
+    }
+    return r;
+}
+
+void pg_signed_distance(const double *tube, const double *x, int n, int bark, double *out)
+{
+    for (int i = 0; i < n; ++i) {
+        double u, rv[3], rho;
+        radial(tube, x + 3 * i, &u, rv, &rho);
+        out[i] = bark ? rho - surface_radius(tube, u, rv) : rho - (tube[PG_R0] + tube[PG_DR0] * u);
+    }
+}
+
+static double cylinder_hit(const double *tube, const double *q, const double *D)
+{
+    const double *c0 = tube + PG_C0, *t0 = tube + PG_T0;
+    double w[3] = {q[0] - c0[0], q[1] - c0[1], q[2] - c0[2]};
+    double wt = dot3(w, t0), dt = dot3(D, t0);
+    double wp[3], Dp[3];
+    for (int i = 0; i < 3; ++i) {
+        wp[i] = w[i] - wt * t0[i];
+        Dp[i] = D[i] - dt * t0[i];
+    }
+    double a = dot3(Dp, Dp);
+    double b = dot3(wp, Dp);
+    double c = dot3(wp, wp) - tube[PG_R0] * tube[PG_R0];
+    if (c <= 0.0) {
+        return 0.0;
+    }
+    double disc = b * b - a * c;
+    if (!(disc >= 0.0) || !(a > 1e-12)) {
+        return NAN;
+    }
+    double t = (-b - sqrt(disc)) / a;
+    return t >= 0.0 ? t : NAN;
+}
+
+static double refine_hit(const double *tube, const double *q, const double *D, double t,
+                         int newton_steps)
+{
+    for (int k = 0; k < newton_steps; ++k) {
+        double x[3] = {q[0] + t * D[0], q[1] + t * D[1], q[2] + t * D[2]};
+        double u, rv[3], rho;
+        radial(tube, x, &u, rv, &rho);
+        double g = rho - surface_radius(tube, u, rv);
+        double dg = dot3(rv, D) / rho;
+        double step = dg < -0.05 ? -g / dg : 0.0;
+        if (step > 0.01) {
+            step = 0.01;
+        } else if (step < -0.01) {
+            step = -0.01;
+        }
+        t = t + step;
+        if (t < 0.0) { /* np.maximum(t, 0): a NaN stays NaN */
+            t = 0.0;
+        }
+    }
+    return t;
+}
+
+static double ray_hit1(const double *tube, const double *q, const double *D, int newton_steps)
+{
+    double t = cylinder_hit(tube, q, D);
+    if (tube[PG_SMOOTH] != 0.0) {
+        return t;
+    }
+    return refine_hit(tube, q, D, t, newton_steps);
+}
+
+void pg_ray_hit(const double *tube, const double *q, int q_per_ray, const double *D, int n,
+                int newton_steps, double *out)
+{
+    for (int i = 0; i < n; ++i) {
+        out[i] = ray_hit1(tube, q_per_ray ? q + 3 * i : q, D + 3 * i, newton_steps);
+    }
+}
+
+static void ray_of(const double *coef, const double *basis, double *out)
+{
+    for (int i = 0; i < 3; ++i) {
+        out[i] = coef[0] * basis[i] + coef[1] * basis[3 + i] + coef[2] * basis[6 + i];
+    }
+}
+
+#define PG_MAX_BOUNDARY 4096
+
+double pg_cone_range(const double *tube, const double *q, const double *b, const double *z,
+                     const double *interior, int n_interior, const double *boundary_rough,
+                     int n_boundary_rough, const double *boundary, int n_boundary,
+                     double cos_half, int rough)
+{
+    double basis[9] = {b[0], b[1], b[2], z[0], z[1], z[2], b[1] * z[2] - b[2] * z[1],
+                       b[2] * z[0] - b[0] * z[2], b[0] * z[1] - b[1] * z[0]};
+    double u, rv[3], rho;
+    radial(tube, q, &u, rv, &rho);
+    double foot[3] = {-rv[0] / rho, -rv[1] / rho, -rv[2] / rho};
+    int foot_in = dot3(foot, b) >= cos_half;
+    if (rough) {
+        double best = NAN;
+        double D[3];
+        for (int i = 0; i < n_interior + n_boundary_rough + (foot_in ? 1 : 0); ++i) {
+            if (i < n_interior) {
+                ray_of(interior + 3 * i, basis, D);
+            } else if (i < n_interior + n_boundary_rough) {
+                ray_of(boundary_rough + 3 * (i - n_interior), basis, D);
+            } else {
+                D[0] = foot[0];
+                D[1] = foot[1];
+                D[2] = foot[2];
+            }
+            double t = ray_hit1(tube, q, D, 1);
+            if (!isnan(t) && (isnan(best) || t < best)) {
+                best = t;
+            }
+        }
+        return best;
+    }
+    if (foot_in) {
+        double gap = rho - surface_radius(tube, u, rv);
+        return gap > 0.0 ? gap / sqrt(1.0 + tube[PG_DR0] * tube[PG_DR0]) : 0.0;
+    }
+    if (n_boundary <= 0 || n_boundary > PG_MAX_BOUNDARY) {
+        return NAN;
+    }
+    double t[PG_MAX_BOUNDARY];
+    int j = -1;
+    for (int i = 0; i < n_boundary; ++i) {
+        double D[3];
+        ray_of(boundary + 3 * i, basis, D);
+        t[i] = cylinder_hit(tube, q, D);
+        if (!isnan(t[i]) && (j < 0 || t[i] < t[j])) {
+            j = i;
+        }
+    }
+    if (j < 0) {
+        return NAN;
+    }
+    int exact = tube[PG_SMOOTH] != 0.0;
+    double f[3] = {NAN, NAN, NAN};
+    for (int it = 0; it < 4; ++it) {
+        int idx[3] = {(j - 1 + n_boundary) % n_boundary, j, (j + 1) % n_boundary};
+        for (int k = 0; k < 3; ++k) {
+            if (exact) {
+                f[k] = t[idx[k]];
+            } else {
+                double D[3];
+                ray_of(boundary + 3 * idx[k], basis, D);
+                f[k] = refine_hit(tube, q, D, t[idx[k]], 2);
+            }
+        }
+        if (isnan(f[1]) || !(f[1] > f[0] || f[1] > f[2])) {
+            break;
+        }
+        j = f[0] < f[2] ? idx[0] : idx[2];
+    }
+    double fm = f[0], f0 = f[1], fp = f[2];
+    if (isnan(f0)) {
+        double m = NAN; /* np.nanmin of the three */
+        for (int k = 0; k < 3; ++k) {
+            if (!isnan(f[k]) && (isnan(m) || f[k] < m)) {
+                m = f[k];
+            }
+        }
+        return m;
+    }
+    double den = fm - 2.0 * f0 + fp;
+    if (isfinite(fm) && isfinite(fp) && den > 0.0) {
+        f0 -= (fp - fm) * (fp - fm) / (8.0 * den);
+    }
+    return f0;
+}
+
+#define PG_MAX_GAP 4096
+
+double pg_ring_gap(const double *tube, const double *p, const double *R, const double *circle,
+                   int n, double inner)
+{
+    if (n <= 0 || n > PG_MAX_GAP) {
+        return NAN;
+    }
+    double d[PG_MAX_GAP];
+    int j = 0;
+    for (int i = 0; i < n; ++i) {
+        double c = circle[i], s = circle[n + i];
+        double x[3];
+        for (int k = 0; k < 3; ++k) {
+            x[k] = p[k] + inner * (R[3 * k + 0] * c + R[3 * k + 1] * s);
+        }
+        pg_signed_distance(tube, x, 1, 0, &d[i]);
+        if (d[i] < d[j] || (isnan(d[i]) && !isnan(d[j]))) { /* np.argmin: first NaN wins */
+            j = i;
+        }
+    }
+    double fm = d[(j - 1 + n) % n], f0 = d[j], fp = d[(j + 1) % n];
+    double den = fm - 2.0 * f0 + fp;
+    return den > 0.0 ? f0 - (fp - fm) * (fp - fm) / (8.0 * den) : f0;
+}
+
+/* LU with partial pivoting (as LAPACK's getrf); returns 0, or -1 on an exactly zero pivot.
+ * A is overwritten; *det gets the determinant. */
+static int lu_solve6(double A[6][6], double *bvec, double *det)
+{
+    double d = 1.0;
+    for (int c = 0; c < 6; ++c) {
+        int piv = c;
+        double best = fabs(A[c][c]);
+        for (int r = c + 1; r < 6; ++r) {
+            if (fabs(A[r][c]) > best) {
+                best = fabs(A[r][c]);
+                piv = r;
+            }
+        }
+        if (A[piv][c] == 0.0) {
+            *det = 0.0;
+            return -1;
+        }
+        if (piv != c) {
+            for (int k = 0; k < 6; ++k) {
+                double tmp = A[c][k];
+                A[c][k] = A[piv][k];
+                A[piv][k] = tmp;
+            }
+            double tmp = bvec[c];
+            bvec[c] = bvec[piv];
+            bvec[piv] = tmp;
+            d = -d;
+        }
+        d *= A[c][c];
+        for (int r = c + 1; r < 6; ++r) {
+            double f = A[r][c] / A[c][c];
+            A[r][c] = f;
+            for (int k = c + 1; k < 6; ++k) {
+                A[r][k] -= f * A[c][k];
+            }
+            bvec[r] -= f * bvec[c];
+        }
+    }
+    for (int r = 5; r >= 0; --r) {
+        double acc = bvec[r];
+        for (int k = r + 1; k < 6; ++k) {
+            acc -= A[r][k] * bvec[k];
+        }
+        bvec[r] = acc / A[r][r];
+    }
+    *det = d;
+    return 0;
+}
+
+static double det6(double J[6][6])
+{
+    double A[6][6];
+    double bvec[6] = {0};
+    double d;
+    for (int r = 0; r < 6; ++r) {
+        for (int c = 0; c < 6; ++c) {
+            A[r][c] = J[r][c];
+        }
+    }
+    (void)lu_solve6(A, bvec, &d);
+    return d;
+}
+
+static void rodrigues(double wx, double wy, double wz, double *M)
+{
+    double a2 = wx * wx + wy * wy + wz * wz;
+    double c1, c2;
+    if (a2 < 1e-8) {
+        c1 = 1.0 - a2 / 6.0 + a2 * a2 / 120.0;
+        c2 = 0.5 - a2 / 24.0 + a2 * a2 / 720.0;
+    } else {
+        double a = sqrt(a2);
+        c1 = sin(a) / a;
+        c2 = (1.0 - cos(a)) / a2;
+    }
+    M[0] = 1.0 - c2 * (wy * wy + wz * wz);
+    M[1] = -c1 * wz + c2 * wx * wy;
+    M[2] = c1 * wy + c2 * wx * wz;
+    M[3] = c1 * wz + c2 * wx * wy;
+    M[4] = 1.0 - c2 * (wx * wx + wz * wz);
+    M[5] = -c1 * wx + c2 * wy * wz;
+    M[6] = -c1 * wy + c2 * wx * wz;
+    M[7] = c1 * wx + c2 * wy * wz;
+    M[8] = 1.0 - c2 * (wx * wx + wy * wy);
+}
+
+/* Status codes (hil/plant/native.py names them): 0 ok, 1 singular Jacobian, 2 no convergence,
+ * 3 crossed a singularity, 4 moved too far, 5 turned too far. */
+int pg_fk_solve(const double *base, const double *moving, double rho, const double *L,
+                const double *p0, const double *R0, double tol, int max_iter, double max_step,
+                double max_step_cos, double *det_sign, double *p_out, double *R_out,
+                int *iterations, double *residual)
+{
+    double p[3] = {p0[0], p0[1], p0[2]};
+    double R[9];
+    for (int i = 0; i < 9; ++i) {
+        R[i] = R0[i];
+    }
+    double J[6][6];
+    double det0 = *det_sign;
+    int it = 0;
+    double res = INFINITY;
+    for (;;) {
+        double rb[6][3], v[6][3], f[6];
+        res = 0.0;
+        for (int i = 0; i < 6; ++i) {
+            const double *bi = moving + 3 * i;
+            for (int k = 0; k < 3; ++k) {
+                rb[i][k] = R[3 * k] * bi[0] + R[3 * k + 1] * bi[1] + R[3 * k + 2] * bi[2];
+                v[i][k] = rb[i][k] + (p[k] - base[3 * i + k]);
+            }
+            f[i] = sqrt(dot3(v[i], v[i])) - L[i];
+            double af = fabs(f[i]);
+            if (isnan(af) || af > res) {
+                res = isnan(res) ? res : af;
+            }
+        }
+        if (res < tol || it == max_iter || !isfinite(res)) {
+            break;
+        }
+        double rhs[6];
+        for (int i = 0; i < 6; ++i) {
+            double len = f[i] + L[i];
+            double u[3] = {v[i][0] / len, v[i][1] / len, v[i][2] / len};
+            J[i][0] = u[0];
+            J[i][1] = u[1];
+            J[i][2] = u[2];
+            J[i][3] = (rb[i][1] * u[2] - rb[i][2] * u[1]) / rho;
+            J[i][4] = (rb[i][2] * u[0] - rb[i][0] * u[2]) / rho;
+            J[i][5] = (rb[i][0] * u[1] - rb[i][1] * u[0]) / rho;
+            rhs[i] = -f[i];
+        }
+        double A[6][6];
+        for (int r = 0; r < 6; ++r) {
+            for (int c = 0; c < 6; ++c) {
+                A[r][c] = J[r][c];
+            }
+        }
+        double d;
+        if (lu_solve6(A, rhs, &d) != 0) {
+            *iterations = it;
+            *residual = res;
+            return 1;
+        }
+        if (it == 0 && det0 == 0.0) {
+            det0 = d;
+        }
+        for (int k = 0; k < 3; ++k) {
+            p[k] += rhs[k];
+        }
+        double M[9], Rn[9];
+        rodrigues(rhs[3] / rho, rhs[4] / rho, rhs[5] / rho, M);
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) {
+                Rn[3 * r + c] = M[3 * r] * R[c] + M[3 * r + 1] * R[3 + c] + M[3 * r + 2] * R[6 + c];
+            }
+        }
+        for (int i = 0; i < 9; ++i) {
+            R[i] = Rn[i];
+        }
+        ++it;
+    }
+    *iterations = it;
+    *residual = res;
+    if (!(res < tol)) {
+        return 2;
+    }
+    if (it > 0) {
+        double det1 = det6(J);
+        if (det0 == 0.0 || copysign(1.0, det0) != copysign(1.0, det1)) {
+            *det_sign = 0.0;
+            return 3;
+        }
+        *det_sign = copysign(1.0, det1);
+    }
+    double dp[3] = {p[0] - p0[0], p[1] - p0[1], p[2] - p0[2]};
+    if (dot3(dp, dp) > max_step * max_step) {
+        return 4;
+    }
+    double tr = 0.0;
+    for (int i = 0; i < 9; ++i) {
+        tr += R[i] * R0[i];
+    }
+    if (0.5 * (tr - 1.0) < max_step_cos) {
+        return 5;
+    }
+    for (int k = 0; k < 3; ++k) {
+        p_out[k] = p[k];
+    }
+    for (int i = 0; i < 9; ++i) {
+        R_out[i] = R[i];
+    }
+    return 0;
+}
+
+/* ---- per-ring entry points on a pose buffer [p(3), R(9) row-major] ------------------------- */
+
+double pg_sensor_range(const double *tube, const double *pose, const double *dir, double mount,
+                       int beam_axis, int steps, const double *interior, int n_interior,
+                       const double *boundary_rough, int n_boundary_rough,
+                       const double *boundary, int n_boundary, double cos_half, int rough);
+void pg_pad_gaps(const double *tube, const double *pose, const double *pad_dirs, int n,
+                 double inner, double *out);
+double pg_pose_gap(const double *tube, const double *pose, const double *circle, int n,
+                   double inner);
+int pg_section(const double *tube, const double *pose, double u, double *out);
+int pg_place_free(const double *base_pose, const double *free_pose, const double *prev_rel,
+                  int use_prev, const double *a, const double *b, double rho, const double *L,
+                  double tol, int max_iter, double max_step, double max_step_cos,
+                  double *det_sign, double *rel_out, double *free_out, int *iterations,
+                  double *residual);
+
+static void mat_vec(const double *R, const double *v, double *out)
+{
+    for (int i = 0; i < 3; ++i) {
+        out[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
+    }
+}
+
+/* hil.plant.sensors.UltrasonicModel.true_range (apex_and_axis, then the model) */
+double pg_sensor_range(const double *tube, const double *pose, const double *dir, double mount,
+                       int beam_axis, int steps, const double *interior, int n_interior,
+                       const double *boundary_rough, int n_boundary_rough,
+                       const double *boundary, int n_boundary, double cos_half, int rough)
+{
+    const double *p = pose, *R = pose + 3;
+    double e[3];
+    mat_vec(R, dir, e);
+    double q[3] = {p[0] + mount * e[0], p[1] + mount * e[1], p[2] + mount * e[2]};
+    double b[3] = {-e[0], -e[1], -e[2]};
+    if (beam_axis) {
+        return ray_hit1(tube, q, b, steps);
+    }
+    double z[3] = {R[2], R[5], R[8]};
+    return pg_cone_range(tube, q, b, z, interior, n_interior, boundary_rough, n_boundary_rough,
+                         boundary, n_boundary, cos_half, rough);
+}
+
+/* hil.plant.plant.Plant._pad_gaps: rays from the pads' rest positions inward */
+void pg_pad_gaps(const double *tube, const double *pose, const double *pad_dirs, int n,
+                 double inner, double *out)
+{
+    const double *p = pose, *R = pose + 3;
+    for (int i = 0; i < n; ++i) {
+        double e[3];
+        mat_vec(R, pad_dirs + 3 * i, e);
+        double q[3] = {p[0] + inner * e[0], p[1] + inner * e[1], p[2] + inner * e[2]};
+        double D[3] = {-e[0], -e[1], -e[2]};
+        out[i] = ray_hit1(tube, q, D, 2);
+    }
+}
+
+double pg_pose_gap(const double *tube, const double *pose, const double *circle, int n,
+                   double inner)
+{
+    return pg_ring_gap(tube, pose, pose + 3, circle, n, inner);
+}
+
+/* hil.plant.plant.Plant._update_section, one anchor: Newton on (C(u) − p)·z = 0 from u, then
+ * the section in ring coordinates.  out = [u, x, y]. */
+int pg_section(const double *tube, const double *pose, double u, double *out)
+{
+    const double *p = pose, *R = pose + 3;
+    const double *c0 = tube + PG_C0, *t0 = tube + PG_T0, *k0 = tube + PG_K0;
+    double z[3] = {R[2], R[5], R[8]};
+    double d[3] = {c0[0] - p[0], c0[1] - p[1], c0[2] - p[2]};
+    double a0 = dot3(d, z), a1 = dot3(t0, z), a2 = dot3(k0, z);
+    for (int k = 0; k < 8; ++k) {
+        double f = a0 + u * (a1 + 0.5 * a2 * u);
+        double fp = a1 + a2 * u;
+        double du = fabs(fp) > 1e-3 ? -f / fp : 0.0;
+        u += du;
+        if (fabs(du) < 1e-13) {
+            break;
+        }
+    }
+    double c[3];
+    for (int i = 0; i < 3; ++i) {
+        c[i] = c0[i] + (t0[i] * u + k0[i] * (0.5 * u * u)) - p[i];
+    }
+    out[0] = u;
+    out[1] = R[0] * c[0] + R[3] * c[1] + R[6] * c[2]; /* Rᵀ c */
+    out[2] = R[1] * c[0] + R[4] * c[1] + R[7] * c[2];
+    return 0;
+}
+
+static void mat_mul(const double *A, const double *B, double *out) /* A B */
+{
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            out[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
+        }
+    }
+}
+
+static void mat_tmul(const double *A, const double *B, double *out) /* Aᵀ B */
+{
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            out[3 * r + c] = A[r] * B[c] + A[3 + r] * B[3 + c] + A[6 + r] * B[6 + c];
+        }
+    }
+}
+
+static void mat_mult(const double *A, const double *B, double *out) /* A Bᵀ */
+{
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            out[3 * r + c] = A[3 * r] * B[3 * c] + A[3 * r + 1] * B[3 * c + 1] +
+                             A[3 * r + 2] * B[3 * c + 2];
+        }
+    }
+}
+
+/* hil.plant.plant.Plant._place_free + _set_pose's polar step: the free ring's pose relative to
+ * the base ring, the seed (constant-velocity prediction from prev_rel when use_prev), FK, and
+ * the new world pose with one Newton-Schulz step.  rel_out = [p_rel, R_rel] before the move
+ * (the next tick's prev_rel); free_out = the new free pose (only written on success). */
+int pg_place_free(const double *base_pose, const double *free_pose, const double *prev_rel,
+                  int use_prev, const double *a, const double *b, double rho, const double *L,
+                  double tol, int max_iter, double max_step, double max_step_cos,
+                  double *det_sign, double *rel_out, double *free_out, int *iterations,
+                  double *residual)
+{
+    const double *pb = base_pose, *Rb = base_pose + 3, *pf = free_pose, *Rf = free_pose + 3;
+    double dpf[3] = {pf[0] - pb[0], pf[1] - pb[1], pf[2] - pb[2]};
+    double p_rel[3], R_rel[9];
+    p_rel[0] = Rb[0] * dpf[0] + Rb[3] * dpf[1] + Rb[6] * dpf[2];
+    p_rel[1] = Rb[1] * dpf[0] + Rb[4] * dpf[1] + Rb[7] * dpf[2];
+    p_rel[2] = Rb[2] * dpf[0] + Rb[5] * dpf[1] + Rb[8] * dpf[2];
+    mat_tmul(Rb, Rf, R_rel);
+    double p_seed[3], R_seed[9];
+    if (use_prev) {
+        double tmp[9];
+        for (int i = 0; i < 3; ++i) {
+            p_seed[i] = 2.0 * p_rel[i] - prev_rel[i];
+        }
+        mat_mult(R_rel, prev_rel + 3, tmp); /* R_rel prevᵀ */
+        mat_mul(tmp, R_rel, R_seed);
+    } else {
+        for (int i = 0; i < 3; ++i) {
+            p_seed[i] = p_rel[i];
+        }
+        for (int i = 0; i < 9; ++i) {
+            R_seed[i] = R_rel[i];
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        rel_out[i] = p_rel[i];
+    }
+    for (int i = 0; i < 9; ++i) {
+        rel_out[3 + i] = R_rel[i];
+    }
+    double ps[3], Rs[9];
+    int status = pg_fk_solve(a, b, rho, L, p_seed, R_seed, tol, max_iter, max_step,
+                             max_step_cos, det_sign, ps, Rs, iterations, residual);
+    if (status != 0) {
+        return status;
+    }
+    double Rw[9], RtR[9], M[9];
+    mat_vec(Rb, ps, free_out);
+    for (int i = 0; i < 3; ++i) {
+        free_out[i] += pb[i];
+    }
+    mat_mul(Rb, Rs, Rw);
+    /* R ← 0.5 R (3 I − Rᵀ R) */
+    mat_tmul(Rw, Rw, RtR);
+    for (int i = 0; i < 9; ++i) {
+        M[i] = (i % 4 == 0 ? 3.0 : 0.0) - RtR[i];
+    }
+    mat_mul(Rw, M, free_out + 3);
+    for (int i = 0; i < 9; ++i) {
+        free_out[3 + i] *= 0.5;
+    }
+    return 0;
+}

@@ -1,0 +1,152 @@
+"""The plant's compiled hot paths (hil/plant/native) against their Python references.
+
+Tolerances: the kernels are the same float64 formulas in another order of operations, so the
+geometric queries agree to 1e-12 m (seen: < 1e-15 m) and a whole plant stepped both ways to
+1e-9 m in the ring poses over a climbing sequence, with identical bus outputs (the quantised
+leg feedback and ultrasonic readings)."""
+
+# ruff: noqa: N806
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from hil.plant import Plant, native
+from hil.plant.kinematics import PoseSolver, swapped
+from hil.plant.sensors import SensorConfig, UltrasonicModel
+from hil.plant.structures import STRUCTURE_KINDS, ring_frame_on
+from hil.reference.bench import valid_workspace_poses
+from hil.reference.ik import ik
+from hil.reference.rotation import euler_zyx_deg, random_small_rotations
+from hil.robot import DEFAULT_ROBOT
+from hil.scenario import load_scenario
+
+GEOM_TOL_M = 1e-12
+POSE_TOL_M = 1e-9
+
+
+@pytest.fixture(scope="module")
+def nat() -> native.Native:
+    lib = native.load()
+    if lib is None:
+        pytest.fail(f"{native.library_path()} not built: run `make firmware`")
+    return lib
+
+
+def _random_ring(st, rng):  # noqa: ANN001, ANN202 - test helper
+    s = rng.uniform(0.3, st.length - 0.3)
+    p, R = ring_frame_on(st, s, rng.uniform(-180.0, 180.0))
+    R = R @ euler_zyx_deg(*rng.uniform(-4.0, 4.0, 3))
+    p = p + R @ np.array([*rng.uniform(-0.03, 0.03, 2), 0.0])
+    _, s2 = st.cross_section(p, R)
+    return p, R, st.local_tube(float(s2) + rng.uniform(-0.01, 0.01))
+
+
+def _same(a: np.ndarray, b: np.ndarray, tol: float) -> None:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    assert np.array_equal(np.isnan(a), np.isnan(b)), (a, b)
+    ok = ~np.isnan(a)
+    if ok.any():
+        assert np.max(np.abs(a[ok] - b[ok])) <= tol, np.max(np.abs(a[ok] - b[ok]))
+
+
+@pytest.mark.parametrize("kind", sorted(STRUCTURE_KINDS))
+def test_tube_queries_and_sensors_match_the_python_model(kind: str, nat: native.Native) -> None:
+    st = STRUCTURE_KINDS[kind]()
+    rng = np.random.default_rng(11)
+    models = {m: (UltrasonicModel(DEFAULT_ROBOT, SensorConfig(model=m)),
+                  UltrasonicModel(DEFAULT_ROBOT, SensorConfig(model=m), nat))
+              for m in ("cone", "beam_axis")}
+    readings = 0
+    for _ in range(60):
+        p, R, tube = _random_ring(st, rng)
+        for py, c in models.values():
+            for k in range(3):
+                a, b = py.true_range(tube, p, R, k), c.true_range(tube, p, R, k)
+                _same(np.array([a]), np.array([b]), GEOM_TOL_M)
+                readings += not math.isnan(a)
+        x = p + rng.normal(0.0, 0.1, (40, 3))
+        for bark in (True, False):
+            _same(tube.signed_distance(x, bark), nat.signed_distance(tube, x, bark), GEOM_TOL_M)
+        D = rng.normal(size=(20, 3))
+        D /= np.linalg.norm(D, axis=1)[:, None]
+        q = p + rng.normal(0.0, 0.05, (20, 3))
+        _same(tube.ray_hit(q, D), nat.ray_hit(tube, q, D), GEOM_TOL_M)
+        _same(tube.ray_hit(q[0], D, 1), nat.ray_hit(tube, q[0], D, 1), GEOM_TOL_M)
+    assert readings > 250  # the states were mostly ones with an echo
+
+
+def test_fast_solver_in_c_matches_the_python_newton(nat: native.Native) -> None:
+    rng = np.random.default_rng(5)
+    for robot in (DEFAULT_ROBOT, swapped(DEFAULT_ROBOT)):
+        p, R = valid_workspace_poses(robot, rng, 200)
+        L = ik(robot, p, R)
+        seed_p = p + rng.normal(scale=5e-4, size=p.shape)
+        seed_R = random_small_rotations(rng, 200, 0.1) @ R
+        py, c = PoseSolver(robot), PoseSolver(robot, native=nat)
+        for i in range(200):
+            a, b = py.solve(L[i], seed_p[i], seed_R[i]), c.solve(L[i], seed_p[i], seed_R[i])
+            assert (a.ok, a.iterations, a.reason) == (b.ok, b.iterations, b.reason)
+            assert np.max(np.abs(a.p - b.p)) < GEOM_TOL_M
+            assert np.max(np.abs(a.R - b.R)) < GEOM_TOL_M
+        # failures are the same failures: a seed too far away, lengths no pose reaches
+        for L_bad, p_seed in ((L[0], seed_p[0] + 0.05), (L[0] * 3.0, seed_p[0])):
+            py.reset()
+            c.reset()
+            a, b = py.solve(L_bad, p_seed, seed_R[0]), c.solve(L_bad, p_seed, seed_R[0])
+            assert not a.ok and not b.ok
+            assert a.reason.split(" (")[0] == b.reason.split(" (")[0]
+            assert np.array_equal(b.p, p_seed)  # a failed solve leaves the seed
+
+
+def _climb(plant: Plant, rng: np.random.Generator, phases: int) -> list:
+    """A scripted gait: each ring in turn released (after the other closed: 0.6 s), moved 40 mm
+    up with some tilt and offset, clamped again."""
+    out = []
+    for phase in range(phases):
+        free = 1 - phase % 2
+        p, R = plant.truth().b_in_a
+        dz = 0.04 if free == 1 else -0.04
+        target = ik(plant.robot, p + np.array([*rng.uniform(-0.003, 0.003, 2), dz]),
+                    R @ euler_zyx_deg(*rng.uniform(-1.0, 1.0, 3)))
+        L = plant.legs.position_m.copy()
+        for t in range(200):
+            release = (free == 0, free == 1) if 40 <= t < 160 else (False, False)
+            out.append(plant.step_us(20_000, target if t >= 75 else L, release))
+    return out
+
+
+@pytest.mark.parametrize("scenario", ["palm_trunk", "helix", "straight_tube"])
+def test_a_native_plant_steps_as_the_python_plant(scenario: str, nat: native.Native) -> None:
+    sc = load_scenario(scenario)
+    plants = [Plant(sc.structure, dataclasses.replace(sc.plant_config(), native=flag), seed=3)
+              for flag in (False, True)]
+    assert plants[0].native is None and plants[1].native is nat
+    outs = [_climb(pl, np.random.default_rng(2), 4) for pl in plants]
+    for a, b in zip(outs[0], outs[1], strict=True):
+        assert (a.leg_pos_10um, a.pad_contact, a.us_um, a.us_echo, a.fallen) == (
+            b.leg_pos_10um, b.pad_contact, b.us_um, b.us_echo, b.fallen)
+        assert [v.kind for v in a.new_violations] == [v.kind for v in b.new_violations]
+    ta, tb = plants[0].truth(), plants[1].truth()
+    assert np.max(np.abs(ta.p - tb.p)) < POSE_TOL_M
+    assert np.max(np.abs(ta.R - tb.R)) < POSE_TOL_M
+    for r in range(2):
+        assert abs(ta.gap_m[r] - tb.gap_m[r]) < POSE_TOL_M
+        assert abs(ta.s_m[r] - tb.s_m[r]) < POSE_TOL_M
+        assert abs(ta.centring_error_m[r] - tb.centring_error_m[r]) < POSE_TOL_M
+    start = Plant(sc.structure, sc.plant_config(), seed=3).truth()
+    # it really climbed: each ring moved up twice by 40 mm
+    assert np.linalg.norm(tb.p[0] - start.p[0]) > 0.07
+    assert np.linalg.norm(tb.p[1] - start.p[1]) > 0.07
+    assert plants[0].fk_iterations == plants[1].fk_iterations
+
+
+def test_the_python_reference_runs_when_asked(nat: native.Native) -> None:
+    sc = load_scenario("straight_tube")
+    plant = Plant(sc.structure, dataclasses.replace(sc.plant_config(), native=False))
+    assert plant.native is None and plant.sensors.native is None
+    assert nat.path == native.library_path()

@@ -8,7 +8,7 @@ and seed inject the same faults at the same ticks:
   ``sensor_no_echo`` (a short loss of echo), ``sensor_dead`` (no echo for many intervals),
   ``sensor_stuck`` (the reading freezes at its value when the fault begins), ``sensor_spike``
   (with probability ``rate`` per firing a reading jumps by ``magnitude_mm``);
-* ``to_node(t, node, frames)`` / ``from_node(t, node, frames)`` — frames on the bus:
+* ``from_node(t, node, frames)`` / ``cut_off(t, node)`` — frames on the bus:
   ``frame_loss`` (each frame dropped with probability ``rate``), ``frame_corrupt`` (a bit of an
   end-to-end protected frame flipped with probability ``rate``: its CRC must catch it),
   ``node_cut_off`` (the node neither sends nor receives, SimTick aside);
@@ -19,8 +19,9 @@ and seed inject the same faults at the same ticks:
   springs shut wherever the ring is, its leg drives stop);
 * ``host_silent(t)`` — the host sends nothing from ``at_s`` on.
 
-The simulation clock (SimTick / SimStepDone) is the simulator's, not the bus under test, and is
-never dropped or corrupted.
+The sim range of identifiers (0x700-0x7EF: the plant's I/O, SimTick and SimStepDone) stands for
+each node's local wiring and the simulator's clock, not for the bus under test: bus faults never
+touch it.
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ FAULT_KINDS: dict[str, str] = {
     "clamp_no_reach": "a ring's clamp pads do not reach the surface",
 }
 
-SIM_CLOCK_IDS = frozenset({0x7E0, 0x7E1, 0x7E2})
+SIM_RANGE = range(0x700, 0x7F0)
 
 
 @dataclass(frozen=True)
@@ -147,7 +148,7 @@ class FaultInjector:
             return frames
         out = []
         for fid, data in frames:
-            if fid in SIM_CLOCK_IDS:
+            if fid in SIM_RANGE:
                 out.append((fid, data))
                 continue
             keep = True
@@ -165,13 +166,15 @@ class FaultInjector:
                 out.append((fid, data))
         return out
 
-    def to_node(self, t: float, node: int, frames: list[tuple[int, bytes]]
-                ) -> list[tuple[int, bytes]]:
-        return self._bus(t, node, frames)
-
     def from_node(self, t: float, node: int, frames: list[tuple[int, bytes]]
                   ) -> list[tuple[int, bytes]]:
+        """The frames a node (0 = the host) puts on the bus that reach it: lost, corrupted or
+        cut off at the source, as on a real bus everyone sees the same frame or none."""
         return self._bus(t, node, frames)
+
+    def cut_off(self, t: float, node: int) -> bool:
+        """The node receives nothing but its local I/O."""
+        return any(f.node == node for _, f in self._active(t, "node_cut_off"))
 
     def leg_setpoints(self, t: float, setpoints: list[float], positions: list[float]
                       ) -> list[float]:
@@ -204,6 +207,13 @@ class FaultInjector:
 
     def node_powered(self, t: float, node: int) -> bool:
         return not any(f.node == node for _, f in self._active(t, "node_power_loss"))
+
+    def any_active(self, t: float) -> bool:
+        return any(f.active(t) for f in self.faults)
+
+    def will_clear(self, t: float) -> bool:
+        """Every fault active at t ends at some time (none lasts to the end of the run)."""
+        return all(f.duration_s > 0.0 for f in self.faults if f.active(t))
 
     def host_silent(self, t: float) -> bool:
         return bool(self._active(t, "host_silent"))

@@ -9,14 +9,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from hil.faults import FaultInjector
 from hil.plant import Plant
 from hil.simcodec import Codec
 from protocol.db import database
 
 
 class PlantBus:
-    def __init__(self, plant: Plant) -> None:
+    def __init__(self, plant: Plant, faults: FaultInjector | None = None) -> None:
         self.plant = plant
+        self.faults = faults
+        #: nodes without power (fault injection): their clamp springs shut, their drives stop
+        self.unpowered: set[int] = set()
         self.db = database()
         self._msgs = {m.name: m for m in self.db.messages}
         codec = Codec.of(self.db)
@@ -46,6 +50,9 @@ class PlantBus:
                 "OpenSw": int(o.open_switch[r]), "TickLow": tick_low})))
             fid, encode = enc[f"SimUltrasonic_N{node}"]
             us, echo = o.us_um[r], o.us_echo[r]
+            if self.faults is not None:
+                us, echo = self.faults.sensor(self.plant.t_us / 1e6, r, [int(u) for u in us],
+                                              [bool(e) for e in echo])
             frames.append((fid, encode({
                 "Us1_um": int(us[0]) if echo[0] else 0, "Us2_um": int(us[1]) if echo[1] else 0,
                 "Us3_um": int(us[2]) if echo[2] else 0,
@@ -65,9 +72,21 @@ class PlantBus:
         sp = None
         if all(v is not None for v in self.setpoints_10um):
             sp = np.array(self.setpoints_10um, dtype=np.float64) * 1e-5
-        self.out = self.plant.step_us(int(round(dt_s * 1e6)), sp,
-                                      (self.release[0], self.release[1]), self.legs_enabled,
-                                      defer_invariants=True)
+        release = [self.release[0] and 1 not in self.unpowered,
+                   self.release[1] and 2 not in self.unpowered]
+        enabled = self.legs_enabled and 1 not in self.unpowered
+        f = self.faults
+        if f is not None:
+            t = self.plant.t_us / 1e6
+            if sp is not None:
+                stalled = f.stalled_legs(t)
+                if stalled:
+                    pos = self.plant.legs.position_m
+                    sp = np.array([pos[i] if i in stalled else sp[i] for i in range(6)])
+            for r in range(2):
+                self.plant.block_pads(r, not f.clamp_reaches(t, r))
+        self.out = self.plant.step_us(int(round(dt_s * 1e6)), sp, (release[0], release[1]),
+                                      enabled, defer_invariants=True)
 
     def idle(self) -> None:
         """The last step's invariant check (the runner's idle hook: while the nodes compute

@@ -29,7 +29,7 @@ import struct
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 from hil.simcodec import Codec, FastE2EReceiver
 from protocol.db import database
@@ -63,6 +63,7 @@ class _Peer:
         self.buf = b""
         self.relay: list[bytes] = []  # frame lines from the other node for the next batch
         self.malformed = 0
+        self.node = 0  # which node (1, 2), from its SimStepDone; 0 until known
 
     def element(self, deadline: float) -> bytes:
         """The next ``< ... >`` element (handshake only)."""
@@ -106,6 +107,8 @@ class SimBus:
         self._listener.listen(8)
         self.host = host
         self.peers: list[_Peer] = []
+        #: fault injection (:class:`hil.faults.FaultInjector`): bus faults on the frames
+        self.faults: Any = None
         #: wall time spent (s): writing batches, in the idle hook, waiting for the answers
         self.timing = {"send": 0.0, "idle": 0.0, "wait": 0.0}
 
@@ -151,6 +154,33 @@ class SimBus:
             raise ConnectionError(f"expected '< rawmode >', got {b' '.join(words)!r}")
         peer.sock.sendall(b"< ok >")
 
+    def accept_pending(self, timeout_s: float = 2.0) -> None:
+        """Take a node that (re)connected since the last tick (a restarted firmware process)."""
+        self._listener.setblocking(False)
+        try:
+            sock, addr = self._listener.accept()
+        except (BlockingIOError, InterruptedError):
+            return
+        finally:
+            self._listener.setblocking(True)
+        sock.setblocking(True)
+        sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        peer = _Peer(sock, f"{addr[0]}:{addr[1]}")
+        try:
+            self._handshake(peer, time.monotonic() + timeout_s)
+        except (OSError, TimeoutError, ConnectionError) as exc:
+            log.warning("bus: node at %s: handshake failed (%s)", peer.addr, exc)
+            sock.close()
+            return
+        log.info("bus: node at %s connected", peer.addr)
+        self.peers.append(peer)
+
+    def drop(self, node: int) -> None:
+        """Forget a node's connection (its process was stopped)."""
+        for peer in [p for p in self.peers if p.node == node]:
+            peer.sock.close()
+            self.peers.remove(peer)
+
     def exchange(self, inputs: list[tuple[int, bytes]], t_us: int, tick: int,
                  timeout_s: float = 5.0,
                  idle: Callable[[], None] | None = None) -> list[list[tuple[int, bytes]]]:
@@ -159,8 +189,17 @@ class SimBus:
         stamp = f"{secs}.{usecs:06d}"
         batch = "".join([f"< frame {fid:03X} {stamp} {data.hex().upper()} >"
                          for fid, data in inputs]).encode()
+        t_s = t_us / 1e6
+        faults = self.faults
+        sim_batch = b""
+        if faults is not None:
+            sim_batch = "".join([f"< frame {fid:03X} {stamp} {data.hex().upper()} >"
+                                 for fid, data in inputs if 0x700 <= fid < 0x7F0]).encode()
         for peer in self.peers:
-            if peer.relay:
+            if faults is not None and peer.node and faults.cut_off(t_s, peer.node):
+                peer.sock.sendall(sim_batch)  # cut off: its local I/O only
+                peer.relay = []
+            elif peer.relay:
                 peer.sock.sendall(b"".join(peer.relay) + batch)
                 peer.relay = []
             else:
@@ -177,6 +216,8 @@ class SimBus:
             except TimeoutError:
                 raise TimeoutError(f"tick {tick}: no step done from the node at "
                                    f"{peer.addr}") from None
+            if faults is not None and peer.node:
+                frames = faults.from_node(t_s, peer.node, frames)
             if frames:
                 line = [f"< frame {fid:03X} {stamp} {data.hex().upper()} >".encode()
                         for fid, data in frames]
@@ -213,9 +254,10 @@ class SimBus:
                                     part[:80] + b">")
                         continue
                     frames.append((fid, data))
-                    if fid in STEP_DONE and len(data) >= 4 and int.from_bytes(
-                            data[:4], "little") == tick:
-                        done = True
+                    if fid in STEP_DONE:
+                        peer.node = STEP_DONE[fid]
+                        if len(data) >= 4 and int.from_bytes(data[:4], "little") == tick:
+                            done = True
             if done:
                 return frames
             peer.recv(deadline)
@@ -297,8 +339,11 @@ class LockStep:
         tick = self.tick
         t_us = tick * self.period_us
         t0 = time.perf_counter()
-        inputs = self._host_queue + self.plant.inputs()
+        host = self._host_queue
         self._host_queue = []
+        if self.bus.faults is not None and host:
+            host = self.bus.faults.from_node(t_us / 1e6, 0, host)
+        inputs = host + self.plant.inputs()
         inputs.append((SIM_TICK, _TICK_FMT.pack(tick & 0xFFFFFFFF, t_us & 0xFFFFFFFF)))
         t1 = time.perf_counter()
         got = self.bus.exchange(inputs, t_us, tick, timeout_s, self._idle)

@@ -24,23 +24,32 @@ from typing import Any
 
 import numpy as np
 
+from hil.faults import FaultInjector
 from hil.oracles import Oracles
 from hil.plant_bus import PlantBus
 from hil.reference.ik import neutral_height_range
 from hil.robot import DEFAULT_ROBOT
 from hil.runner import LockStep, SimBus
-from hil.scenario import Scenario, ScenarioError, list_scenarios, load_scenario
+from hil.scenario import Command, Scenario, ScenarioError, list_scenarios, load_scenario
 from hil.simcodec import FastTelemetryDecoder
 from host.params import PARAM_IDS
 from host.seriallink import SerialLink
-from host.telemetry import FaultReport, Heartbeat, ParamReply, split_name
-from protocol.db import database
+from host.telemetry import CommandAck, FaultReport, Heartbeat, ParamReply, split_name
+from protocol.db import database, e2e_table
 from protocol.e2e import E2ESender
 from protocol.enums import NodeState
 
 log = logging.getLogger(__name__)
 ROOT = Path(__file__).resolve().parent.parent
 COMMANDS = {"climb": 1, "descend": 2, "stop": 3, "home": 4, "estop": 5, "resume": 6}
+COMMAND_RETRY_S = 0.3  # a CAN command not acknowledged within this is sent again
+COMMAND_TRIES = 5
+MAX_RESUMES = 3
+
+
+def e2e_protected_ids(db: Any) -> frozenset[int]:
+    """The frame ids that carry the end-to-end CRC and alive counter."""
+    return frozenset(e2e_table(db))
 DEFAULT_SCENARIO = "palm_trunk"
 
 
@@ -101,7 +110,7 @@ class Simulation:
     oracles."""
 
     def __init__(self, scenario: Scenario, out: Path | None, realtime: bool = False,
-                 progress: bool = True) -> None:
+                 progress: bool = True, auto_resume: bool = False) -> None:
         self.sc = scenario
         self.out = out
         self.realtime = realtime
@@ -109,6 +118,12 @@ class Simulation:
         self.reached_mm = 0.0
         self.full_cycle_ascents_mm: list[float] = []
         self.lockstep: LockStep | None = None  # the last run's (its timing: hil.bench_sim)
+        self.injector: FaultInjector | None = None
+        self.command_retries = 0
+        #: the host's recovery policy: after a fault, once no injected fault is active any
+        #: more, send `resume` and climb what is left (at most MAX_RESUMES times)
+        self.auto_resume = auto_resume
+        self.resumes = 0
 
     def run(self) -> SimResult:
         fw = firmware_path()
@@ -118,14 +133,15 @@ class Simulation:
         t_wall0 = time.perf_counter()
         bus = SimBus("127.0.0.1", 0, "vcan0")
         spec = f"socketcand:127.0.0.1:{bus.port}:vcan0"
-        procs = []
+        procs = self._procs = {}
         consoles: dict[int, str] = {}
+        self._node_cmd = {n: [str(fw), "--node", str(n), "--can", spec, "--console", "pty",
+                              "--clock", "sim"] for n in (1, 2)}
         for n in (1, 2):
-            p = subprocess.Popen([str(fw), "--node", str(n), "--can", spec, "--console", "pty",
-                                  "--clock", "sim"], stdout=subprocess.PIPE, text=True)
+            p = subprocess.Popen(self._node_cmd[n], stdout=subprocess.PIPE, text=True)
             assert p.stdout is not None
             consoles[n] = p.stdout.readline().strip().split(": ", 1)[-1]
-            procs.append(p)
+            procs[n] = p
         if self.realtime:
             for n, path in consoles.items():
                 print(f"node {n} console: {path}", flush=True)
@@ -133,9 +149,9 @@ class Simulation:
             bus.accept(2, timeout_s=10.0)
             return self._run(bus, consoles, params, t_wall0)
         finally:
-            for p in procs:
+            for p in procs.values():
                 p.terminate()
-            for p in procs:
+            for p in procs.values():
                 try:
                     p.wait(5)
                 except subprocess.TimeoutExpired:
@@ -147,13 +163,18 @@ class Simulation:
         sc = self.sc
         db = database()
         plant = sc.build_plant()
-        bus = PlantBus(plant)
+        injector = FaultInjector(sc.faults, sc.seed, protected_ids=e2e_protected_ids(db)) \
+            if sc.faults else None
+        self.injector = injector
+        bus = PlantBus(plant, injector)
+        simbus.faults = injector
         oracles = Oracles(sc.robot)
         decoder = FastTelemetryDecoder(db)
         state: dict[str, Any] = {"node1": NodeState.BOOT, "faults": [], "param_errors": []}
         # only these produce objects the oracles or the run's state look at; the others are
         # length-checked as the decoder would
-        used = {"Heartbeat_N1", "FaultReport", "ParamReply", "Centring", "IkPose", "IkLegs"}
+        used = {"Heartbeat_N1", "FaultReport", "ParamReply", "Centring", "IkPose", "IkLegs",
+                "CommandAck"}
         wanted = {m.frame_id for m in db.messages
                   if m.name in used or split_name(m.name)[0] in used}
         lengths = {m.frame_id: (m.name, m.length) for m in db.messages}
@@ -162,6 +183,9 @@ class Simulation:
         oracle_ids = {m.frame_id for m in db.messages
                       if split_name(m.name)[0] in ("Centring", "IkPose", "IkLegs")}
         pending: list[tuple[int, bytes, float]] = []
+        # CAN commands not yet acknowledged: Seq -> (signals, time sent, tries); resent with the
+        # same Seq (a node re-acks a retried Seq without acting twice) until acked
+        unacked: dict[int, tuple[dict[str, int], float, int]] = {}
 
         def check_pending() -> None:
             for fid, data, t in pending:
@@ -184,6 +208,8 @@ class Simulation:
                     state["node1"] = obj.state
                 elif isinstance(obj, FaultReport):
                     state["faults"].append({"t_s": t, "node": obj.node, "code": str(obj.code)})
+                elif isinstance(obj, CommandAck):
+                    unacked.pop(obj.seq, None)
                 elif isinstance(obj, ParamReply) and obj.status != 0:
                     state["param_errors"].append(f"node {obj.node} param {obj.param_id}: "
                                                  f"{obj.status!s}")
@@ -226,7 +252,9 @@ class Simulation:
                 if active and settled and t - last_sent_t > 0.5:
                     active = False
                     last_done_t = t
-                if queue:
+                hold_queue = (self.auto_resume and state["node1"] == NodeState.FAULT
+                              and not any(c.command == "resume" for c in queue))
+                if queue and not hold_queue:
                     cmd = queue[0]
                     base = last_done_t if cmd.after == "previous_done" else 0.0
                     urgent = cmd.command in ("stop", "estop")
@@ -240,15 +268,35 @@ class Simulation:
                                 serial_link = SerialLink({1: consoles[1]})
                             serial_link.command(1, cmd.command.upper(), int(cmd.mm),
                                                 check=False)
+                        elif injector is not None and injector.host_silent(t):
+                            log.info("t=%.2f s: the host is silent: %s not sent", t,
+                                     cmd.command)
                         else:
                             seq = (seq + 1) & 0xFF
-                            ls.queue_host_frame(0x010, sender.protect("HostCommand", {
-                                "Target": target, "Command": COMMANDS[cmd.command],
-                                "Seq": seq, "Arg": int(cmd.mm)}))
+                            signals = {"Target": target, "Command": COMMANDS[cmd.command],
+                                       "Seq": seq, "Arg": int(cmd.mm)}
+                            ls.queue_host_frame(0x010, sender.protect("HostCommand", signals))
+                            unacked[seq] = (signals, t, 1)
                         log.info("t=%.2f s: %s %s via %s", t, cmd.command, cmd.mm or "",
                                  cmd.via)
                         active = True
                         last_sent_t = t
+                if injector is not None:
+                    for what, n, _power in injector.node_events(t):
+                        self._node_event(what, n, simbus, bus, ls, params)
+                    if len(simbus.peers) < 2:
+                        simbus.accept_pending()
+                for s_, (signals, t_sent, tries) in list(unacked.items()):
+                    if t - t_sent >= COMMAND_RETRY_S:
+                        if tries >= COMMAND_TRIES or (injector is not None
+                                                      and injector.host_silent(t)):
+                            unacked.pop(s_)
+                            log.warning("t=%.2f s: command Seq %d not acknowledged after %d "
+                                        "tries", t, s_, tries)
+                        else:
+                            ls.queue_host_frame(0x010, sender.protect("HostCommand", signals))
+                            unacked[s_] = (signals, t, tries + 1)
+                            self.command_retries += 1
                 ls.step()
                 if bar is not None and ls.tick % 50 == 0:
                     bar.update(1)
@@ -271,13 +319,28 @@ class Simulation:
                 halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
                 if plant.fallen:
                     break
-                if halted and not any(c.command == "resume" for c in queue):
+                if (halted and self.auto_resume and self.resumes < MAX_RESUMES
+                        and not (injector is not None and injector.any_active(t))
+                        and not any(c.command == "resume" for c in queue)):
+                    self.resumes += 1
+                    left = sc.target_height_mm - self.reached_mm
+                    again = [Command(command="resume", at_s=0.5, after="previous_done")]
+                    if left > 30.0:
+                        again.append(Command(command="climb", mm=round(left, 1), at_s=1.0,
+                                             after="previous_done"))
+                    queue = [*again, *(c for c in queue if c.command != "climb")]
+                    active = False
+                    last_done_t = t
+                    log.info("t=%.2f s: fault: resume and climb the %.0f mm left", t, left)
+                waiting = (halted and self.auto_resume and self.resumes < MAX_RESUMES
+                           and injector is not None and injector.will_clear(t))
+                if halted and not waiting and not any(c.command == "resume" for c in queue):
                     halted_since = t if halted_since is None else halted_since
                     if t - halted_since > 1.0:
                         break
                 else:
                     halted_since = None
-                if not queue and not active and settled:
+                if not queue and not active and settled and not waiting:
                     idle_since = t if idle_since is None else idle_since
                     if t - idle_since > 0.5:
                         break
@@ -295,6 +358,33 @@ class Simulation:
         climbing = [float(a) for a in np.diff(cycle_s) * 1e3 if a > 0]
         self.full_cycle_ascents_mm = climbing[1:-1]
         return self._report(ls, plant, oracles, state, records, cycles, start, t_wall0)
+
+    def _node_event(self, what: str, n: int, simbus: SimBus, bus: PlantBus, ls: LockStep,
+                    params: dict[str, int]) -> None:
+        """Fault injection: stop node n's process (its clamp springs shut, its drives stop:
+        the plant sees it unpowered), or start it again and give it the scenario's parameters
+        as a host does when a node boots."""
+        p = self._procs[n]
+        if what == "stop":
+            p.kill()
+            p.wait(5)
+            simbus.drop(n)
+            bus.unpowered.add(n)
+            log.info("t=%.2f s: node %d stopped", ls.time_s, n)
+            return
+        self._procs[n] = subprocess.Popen(self._node_cmd[n], stdout=subprocess.PIPE, text=True)
+        assert self._procs[n].stdout is not None
+        self._procs[n].stdout.readline()
+        bus.unpowered.discard(n)
+        deadline = time.monotonic() + 5.0
+        while len(simbus.peers) < 2 and time.monotonic() < deadline:
+            simbus.accept_pending()
+        req = database().get_message_by_name("ParamRequest")
+        for k, (name, value) in enumerate(params.items()):
+            ls.queue_host_frame(req.frame_id, req.encode({
+                "Target": n, "Op": 1, "Seq": (100 + k) & 0xFF,
+                "ParamId": PARAM_IDS[name], "Value": value}))
+        log.info("t=%.2f s: node %d started again", ls.time_s, n)
 
     def _report(self, ls: LockStep, plant: Any, oracles: Oracles,
                 state: dict[str, Any], records: list[Record], cycles: int, start: Any,
@@ -362,6 +452,11 @@ class Simulation:
             "rejected_plant_inputs": ls.rejected_inputs,
             "final_state": state["node1"].name,
             "final_clamps_open": [round(1.0 - f, 3) for f in truth.clamp_fraction],
+            "faults_injected": [] if self.injector is None else [
+                {"t_s": round(i.t_s, 3), "kind": i.kind, "detail": i.detail}
+                for i in self.injector.log],
+            "command_retries": self.command_retries,
+            "resumes": self.resumes,
         }
         return SimResult(report, records)
 

@@ -120,6 +120,7 @@ class FaultCode(enum.IntEnum):
     ESTOP = 18
     WATCHDOG = 19
     PARAM_LOST = 20
+    POSE_UNKNOWN = 21
 
 
 class FaultBit(enum.IntFlag):

@@ -276,6 +276,7 @@ extern "C" {
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_ESTOP_CHOICE (18u)
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_WATCHDOG_CHOICE (19u)
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_PARAM_LOST_CHOICE (20u)
+#define RINGCLIMB_FAULT_REPORT_N1_CODE_POSE_UNKNOWN_CHOICE (21u)
 
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_NONE_CHOICE (0u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_PEER_TIMEOUT_CHOICE (1u)
@@ -298,6 +299,7 @@ extern "C" {
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_ESTOP_CHOICE (18u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_WATCHDOG_CHOICE (19u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_PARAM_LOST_CHOICE (20u)
+#define RINGCLIMB_FAULT_REPORT_N2_CODE_POSE_UNKNOWN_CHOICE (21u)
 
 #define RINGCLIMB_PARAM_REQUEST_OP_GET_CHOICE (0u)
 #define RINGCLIMB_PARAM_REQUEST_OP_SET_CHOICE (1u)
@@ -1259,7 +1261,7 @@ struct ringclimb_fault_report_n1_t {
     /**
      * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error).
      *
-     * Range: 0..20 (0..20 -)
+     * Range: 0..21 (0..21 -)
      * Scale: 1
      * Offset: 0
      */
@@ -1313,7 +1315,7 @@ struct ringclimb_fault_report_n2_t {
     /**
      * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error).
      *
-     * Range: 0..20 (0..20 -)
+     * Range: 0..21 (0..21 -)
      * Scale: 1
      * Offset: 0
      */

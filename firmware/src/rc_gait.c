@@ -506,6 +506,7 @@ void rc_gait_init(rc_gait_t *gait, const rc_pose_t *start_pose_ba)
     gait->free = RC_RING_B;
     gait->pose_lost = false;
     gait->recover_pending = false;
+    gait->pose_unknown = false;
     gait->hold_closing = false;
     gait->phase_intervals = 0;
     gait->idle_phases = 0;
@@ -537,6 +538,7 @@ void rc_gait_init(rc_gait_t *gait, const rc_pose_t *start_pose_ba)
 static void rc_gait_start_phase(rc_gait_t *g, rc_ring_t free, uint32_t now_ms)
 {
     g->free = free;
+    g->hold_closing = false;
     g->fix_n = 0; /* the fixed ring's centre is averaged afresh in each phase */
     g->phase_intervals = 0;
     g->have_z_prev = false;
@@ -697,6 +699,9 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
         g->legs_initialised = true;
     }
     rc_gait_track_fixed(g, in);
+    if (g->pose_unknown && g->state == RC_GS_IDLE) {
+        rc_gait_fault(g, RC_GF_POSE_UNKNOWN, now, out);
+    }
     /* commands */
     if (in->command == RC_CMD_ESTOP) {
         if (g->state == RC_GS_MOVE || g->state == RC_GS_HOLD) {
@@ -806,6 +811,18 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
     }
     case RC_GS_MOVE:
     case RC_GS_HOLD:
+        if (in->clamp[other] != RC_CLAMP_CLOSED_CONFIRMED ||
+            (in->clamp[g->free] != RC_CLAMP_OPEN && !g->hold_closing)) {
+            /* the holding ring is no longer confirmed closed, or the free ring is not open: no
+             * leg may move (the fault holds them, below; resume finishes the interval once the
+             * clamps are confirmed again) */
+            rc_gait_fault(g, in->clamp[other] == RC_CLAMP_UNKNOWN ||
+                                 in->clamp[g->free] == RC_CLAMP_UNKNOWN
+                             ? RC_GF_PEER_TIMEOUT
+                             : RC_GF_CLAMP_TIMEOUT,
+                          now, out);
+            break;
+        }
         rc_gait_interpolate(g, p);
         if (rc_legs_arrived(g, in, tol)) {
             if (g->state == RC_GS_HOLD) {
@@ -895,6 +912,16 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
         rc_gait_store(&g->pose_ba, &g->path_pose[g->path_len]);
         g->path_len++;
     }
+    if (out->fault_raised && in->legs_valid) {
+        /* every fault holds the legs where they are; if they were still on their way the pose
+         * is not known (resume finishes the interval) */
+        if (!rc_legs_arrived(g, in, tol)) {
+            g->pose_lost = true;
+        }
+        for (int i = 0; i < RC_LEGS; ++i) {
+            g->leg_cmd_um[i] = in->leg_um[i];
+        }
+    }
     g->node_state = rc_gait_node_state(g);
     rc_gait_outputs(g, in, out);
 }
@@ -910,12 +937,15 @@ const char *rc_gait_fault_name(rc_gait_fault_t fault)
 {
     static const char *const names[] = {"none",         "clamp_timeout", "peer_timeout",
                                         "leg_tracking", "centring",      "ik",
-                                        "path_full",    "homing"};
-    return (unsigned)fault < 8u ? names[fault] : "?";
+                                        "path_full",    "homing",        "pose_unknown"};
+    return (unsigned)fault < 9u ? names[fault] : "?";
 }
 
 void rc_gait_resume(rc_gait_t *gait)
 {
+    if (gait->pose_unknown) {
+        return; /* without forward kinematics the pose cannot be recovered: it stays a fault */
+    }
     if (gait->state == RC_GS_FAULT || gait->state == RC_GS_STOPPED) {
         gait->state = RC_GS_IDLE;
         gait->node_state = RC_ST_IDLE;

@@ -67,6 +67,7 @@ typedef enum {
     RC_GF_IK,              /* not even a 1 mm step passes the contour condition at phase start */
     RC_GF_PATH_FULL,       /* the path store is full */
     RC_GF_HOMING,          /* a homing sub-step failed the contour condition */
+    RC_GF_POSE_UNKNOWN,    /* started with unequal legs (a restart mid-climb): pose not known */
 } rc_gait_fault_t;
 
 /* What the node observed this period. */
@@ -110,6 +111,7 @@ typedef struct {
     rc_ring_t free;               /* the ring that moves in this phase */
     bool pose_lost;               /* an emergency stop interrupted a motion: pose unknown */
     bool recover_pending;         /* resume: finish the interrupted interval (see the .c) */
+    bool pose_unknown;            /* started off the neutral pose: no motion, no resume */
     bool hold_closing;            /* stopping: the legs arrived, the free ring is closing */
     uint32_t phase_intervals;     /* intervals of the current phase */
     uint32_t idle_phases;         /* consecutive phases without a single interval */

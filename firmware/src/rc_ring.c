@@ -7,6 +7,8 @@
 #include "ringclimb.h"
 #include "ringclimb_e2e_ids.h"
 
+#define RC_RING_NEUTRAL_TOL_UM 2000 /* legs within this of each other: the neutral pose */
+
 #define RC_CLAMP_STATE_PERIOD_MS 50u
 #define RC_PROGRESS_PERIOD_MS 500u
 #define RC_CENTRING_TX_TICKS 3u /* node 2 reports a centring set every 3 periods (60 ms) */
@@ -436,8 +438,12 @@ static rc_clamp_t rc_peer_clamp(const rc_node_t *node)
 static void rc_ring_start_pose(rc_node_t *node)
 {
     int64_t mean = 0;
+    int32_t lo = INT32_MAX;
+    int32_t hi = INT32_MIN;
     for (int i = 0; i < RC_LEGS; ++i) {
         mean += node->io.leg_um[i];
+        lo = node->io.leg_um[i] < lo ? node->io.leg_um[i] : lo;
+        hi = node->io.leg_um[i] > hi ? node->io.leg_um[i] : hi;
     }
     mean = (int32_t)mean / RC_LEGS; /* six lengths below 2^22 µm: the sum fits 32 bits */
     const rc_robot_t *r = &node->robot;
@@ -448,6 +454,9 @@ static void rc_ring_start_pose(rc_node_t *node)
     int32_t p[3] = {0, 0, h2 > 0 ? (int32_t)rc_isqrt64((uint64_t)h2) : 0};
     rc_pose_from_euler(p, 0, 0, 0, &start);
     rc_gait_init(&node->gait, &start);
+    /* unequal legs: the robot was not put down at the neutral pose (a restart mid-climb); with
+     * no forward kinematics on board its pose is not known, so nothing may move */
+    node->gait.pose_unknown = hi - lo > RC_RING_NEUTRAL_TOL_UM;
 }
 
 static uint8_t rc_fault_code(rc_gait_fault_t f)
@@ -460,6 +469,7 @@ static uint8_t rc_fault_code(rc_gait_fault_t f)
     case RC_GF_IK: return 8u;
     case RC_GF_PATH_FULL: return 8u;
     case RC_GF_HOMING: return 8u;
+    case RC_GF_POSE_UNKNOWN: return 21u;
     default: return 0u;
     }
 }

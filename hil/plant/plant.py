@@ -247,6 +247,8 @@ class Plant:
         self.clamps = (Clamp(cfg.clamps, closed=True), Clamp(cfg.clamps, closed=True))
         self._contact_cache: list[tuple[int, tuple[float, ...], tuple[bool, ...]] | None] = [
             None, None]
+        self._pads_blocked = [False, False]  # fault injection (block_pads)
+        self._block_armed = [False, False]
         self._rings = [self._new_geometry(pA, RA), self._new_geometry(pA + RA @ sol.p, RA @ sol.R)]
 
         self.t_us = 0
@@ -369,9 +371,16 @@ class Plant:
             g.pad_gaps = tuple(g.tube.ray_hit(q, -e).tolist())
         return g.pad_gaps
 
+    def block_pads(self, r: int, blocked: bool) -> None:
+        """Fault injection: ring ``r``'s pads stop reaching the surface — from the next time its
+        clamp is not holding (a clamp that holds keeps holding until it opens)."""
+        self._pads_blocked[r] = blocked
+
     def _contacts(self, r: int) -> tuple[bool, ...]:
         c = self.clamps[r]
         if c.travel_us == 0:
+            return (False,) * len(self._pad_dirs)
+        if self._pads_blocked[r] and self._block_armed[r]:
             return (False,) * len(self._pad_dirs)
         gaps = self._pad_gaps(r)
         # asked several times a tick: cached while the clamp and the pad gaps stay the same
@@ -427,6 +436,11 @@ class Plant:
         self._legs_enabled = bool(legs_enabled)
         if not self.fallen:
             for r in range(2):
+                if self._pads_blocked[r] and not self._block_armed[r] and (
+                        bool(clamp_release[r]) or not self._holding(r)):
+                    self._block_armed[r] = True
+                elif not self._pads_blocked[r]:
+                    self._block_armed[r] = False
                 self.clamps[r].step(dt_us, bool(clamp_release[r]))
             hold = (self._holding(RING_A), self._holding(RING_B))
             if not (hold[0] or hold[1]):

@@ -23,6 +23,8 @@ _Static_assert(RINGCLIMB_SIM_CLAMP_IN_N2_FRAME_ID == RINGCLIMB_SIM_CLAMP_IN_N1_F
 
 #define RC_TARGET_ALL 15u
 #define RC_E2E_MAX_DELTA 2u
+#define RC_SIM_IO_FIRST 0x700u /* simulation I/O: between the HIL plant and a node in HIL mode */
+#define RC_SIM_IO_LAST 0x7EFu
 
 void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int len)
 {
@@ -333,6 +335,11 @@ static void rc_node_rx_command(rc_node_t *node, uint32_t can_id, const uint8_t *
     }
     uint16_t detail;
     rc_result_t res = rc_node_command(node, (rc_cmd_t)msg.command, msg.arg, &detail);
+    if (res != RC_RES_OK) {
+        /* refused (it changed nothing): a rejected frame, counted, and acknowledged with why */
+        rc_node_reject(node, can_id, res == RC_RES_BAD_ARG ? RC_REJ_RANGE
+                                     : res == RC_RES_NOT_MASTER ? RC_REJ_TARGET : RC_REJ_STATE);
+    }
     node->last_seq = msg.seq;
     node->last_cmd = (rc_cmd_t)msg.command;
     node->last_result = res;
@@ -400,9 +407,6 @@ static void rc_node_periodic(rc_node_t *node)
 static void rc_node_rx_tick(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len)
 {
     struct ringclimb_sim_tick_t tick;
-    if (!node->sim_clock) {
-        return; /* a wall-clock node ignores the plant's time */
-    }
     if (len != RINGCLIMB_SIM_TICK_LENGTH) {
         rc_node_reject(node, can_id, RC_REJ_LENGTH);
         return;
@@ -451,6 +455,9 @@ void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t l
         return;
     }
     node->rx_frames++;
+    if (!node->sim_clock && can_id >= RC_SIM_IO_FIRST && can_id <= RC_SIM_IO_LAST) {
+        return; /* a node not started in HIL mode ignores simulation I/O (and the plant's time) */
+    }
     if (can_id == RINGCLIMB_HOST_COMMAND_FRAME_ID) {
         rc_node_rx_command(node, can_id, data, len);
     } else if (can_id == RINGCLIMB_PARAM_REQUEST_FRAME_ID) {

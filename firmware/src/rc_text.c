@@ -55,7 +55,8 @@ void rc_text_hex(rc_text_t *t, uint32_t v, unsigned digits)
 {
     static const char hex[] = "0123456789ABCDEF";
     for (unsigned i = digits; i > 0u; --i) {
-        rc_text_char(t, hex[(v >> (4u * (i - 1u))) & 0xFu]);
+        unsigned shift = 4u * (i - 1u); /* digits beyond the 8th are leading zeros */
+        rc_text_char(t, shift < 32u ? hex[(v >> shift) & 0xFu] : '0');
     }
 }
 
@@ -122,6 +123,9 @@ int rc_parse_fixed(const char *s, unsigned decimals, int64_t *out)
     if (s[i] != '\0' || (int_digits == 0u && frac_digits == 0u)) {
         return RC_ERR_SYNTAX;
     }
+    if (int_digits + decimals > 18u) {
+        return RC_ERR_SYNTAX; /* the result would reach 10^18 (int64 ends at 9.2 * 10^18) */
+    }
     for (unsigned k = frac_digits; k < decimals; ++k) {
         frac *= 10u;
     }
@@ -129,7 +133,7 @@ int rc_parse_fixed(const char *s, unsigned decimals, int64_t *out)
     for (unsigned k = 0; k < decimals; ++k) {
         scale *= 10u;
     }
-    uint64_t v = int_part * scale + frac + (round_up ? 1u : 0u); /* < 10^12 * 10^9 < 2^63 */
+    uint64_t v = int_part * scale + frac + (round_up ? 1u : 0u);
     *out = neg ? -(int64_t)v : (int64_t)v;
     return RC_OK;
 }

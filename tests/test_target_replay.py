@@ -185,13 +185,6 @@ def test_painted_stack_within_the_static_bound(
     assert 0.9 * (bound + main) <= used <= bound + main
 
 
-@pytest.mark.xfail(
-    reason="node 1 painted 2456 B > the 2 KiB node stack budget: replay loop 72 + rc_node_rx 72 "
-    "+ rc_ring_control 40 + rc_ring_master 352 + rc_gait_step 80 + rc_gait_plan 520 + "
-    "rc_gait_try 72 + rc_ik 392 + rc_guard_from_legs 608 + rc_guard_pd 224 + __aeabi_ldivmod 48",
-    raises=AssertionError,
-    strict=False,
-)
 def test_node_stack_within_budget_over_a_replayed_climb(
     replays: dict[int, rp.NodeReplay]
 ) -> None:

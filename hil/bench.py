@@ -18,6 +18,7 @@ BENCHES = {
     "target": "hil.bench_target",
     "climb": "hil.bench_climb",
     "sim": "hil.bench_sim",
+    "soak": "hil.soak",
 }
 
 

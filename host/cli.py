@@ -38,6 +38,7 @@ OPTIONAL_REGISTRARS: tuple[str, ...] = (
     "host.console:register",
     "host.seriallink:register",
     "hil.sim:register",
+    "hil.soak:register",
 )
 
 

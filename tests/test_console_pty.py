@@ -101,7 +101,7 @@ def test_motion_commands_and_parameter_interlock(node: PtyNode) -> None:
     assert node.ask("set step_um 20000").startswith("err refused")
     assert node.ask("climb 300").startswith("err busy")
     # no plant and no other node: ring B's clamp is never confirmed, so the gait must not
-    # release anything and must end in a reported fault within the peer timeout (500 ms)
+    # release anything and must end in a reported fault within the peer timeout (200 ms)
     deadline = time.monotonic() + 3.0
     while "state=fault" not in (st := node.ask("status")):
         assert time.monotonic() < deadline, st

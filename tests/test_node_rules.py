@@ -177,7 +177,7 @@ def test_refused_commands_are_counted_and_change_nothing(node1: Node) -> None:
     ]
     st = node1.status()
     rejected = st["Rejected"]
-    # (the gait waits for the other ring's clamp meanwhile: its peer timeout, 500 ms, is far)
+    # (the gait waits for the other ring's clamp meanwhile, up to its peer timeout)
     for (cmd, arg), result, reason in refusals:
         ack = node1.ack(node1.command(cmd, arg))
         assert ack["Result"] == result, (cmd, arg, ack)
@@ -303,7 +303,7 @@ def test_interlock_takes_clamp_state_only_from_the_other_node_and_only_fresh(
     jump = n.counters["ClampState_N1"] + 6
     rejected = n.status()["Rejected"]
     frames = []
-    for _ in range(30):  # 600 ms > peer_timeout_ms (500)
+    for _ in range(30):  # 600 ms > peer_timeout_ms (200)
         frames = n.step(n.frame("ClampRequest_N1", open_req),
                         clamp_state(n, "ClampState_N1", 3, counter=jump))
     assert not released(n, frames), "released on a stale clamp state"

@@ -147,8 +147,9 @@ static bool fz_rx_id(uint32_t id)
     uint8_t n = g.id;
     uint8_t peer = n == 1u ? 2u : 1u;
     if (id == RINGCLIMB_HOST_COMMAND_FRAME_ID || id == RINGCLIMB_PARAM_REQUEST_FRAME_ID ||
-        id == RC_NODE_ID(RINGCLIMB_CLAMP_STATE_N1_FRAME_ID, peer)) {
-        return true;
+        id == RC_NODE_ID(RINGCLIMB_CLAMP_STATE_N1_FRAME_ID, peer) ||
+        id == RC_NODE_ID(RINGCLIMB_HEARTBEAT_N1_FRAME_ID, peer)) {
+        return true; /* the peer's heartbeat: its state, for the parameter write rule */
     }
     if (n == 1u && id == RINGCLIMB_CENTRING_N2_FRAME_ID) {
         return true;

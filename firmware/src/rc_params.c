@@ -30,7 +30,7 @@ static const rc_param_def_t rc_param_table[RC_PARAM_COUNT] = {
     /* heartbeat period */
     [RC_P_HEARTBEAT_MS] = {"heartbeat_ms", 12, 20, 1000, 100},
     /* other node's frames older than this are stale */
-    [RC_P_PEER_TIMEOUT_MS] = {"peer_timeout_ms", 13, 100, 5000, 500},
+    [RC_P_PEER_TIMEOUT_MS] = {"peer_timeout_ms", 13, 100, 5000, 200},
     /* clamp must confirm within this */
     [RC_P_CLAMP_TIMEOUT_MS] = {"clamp_timeout_ms", 14, 700, 10000, 2000},
     /* leg speed command */

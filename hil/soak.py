@@ -1,0 +1,158 @@
+"""Safety soak: many randomised climbs in the loop, each with random faults at random times.
+
+``ringclimb soak --runs N --seed S`` draws, per run: a shipped structure scenario, the sensor
+noise, a climb height and one to three faults of random kinds, times and parameters
+(:data:`hil.faults.FAULT_KINDS`).  Each run climbs with the host's recovery policy on (after a
+fault, once the injected faults are over: `resume` and climb what is left) and returns home.  A
+run counts as
+
+* *reached* when ring A got within 30 mm of its target height;
+* *stopped safely* when it did not, but ended with a fault reported and both rings clamped;
+* *unrecovered* otherwise (it neither reached its target nor stopped safely).
+
+Falls, collisions and invariant violations are counted over all runs; any of them is a failure
+of the safety case.  Prints JSON (``runs``, ``faults_injected``, ``falls``, ``collisions``,
+``invariant_violations``, ``unrecovered``, ``reached_target``, ``stopped_safely``, ``ok_share``)
+and, with ``--out``, writes it and the list of runs there.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import logging
+import random
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from hil.faults import FAULT_KINDS, Fault
+from hil.scenario import Scenario, load_scenario
+from hil.sim import Simulation
+
+log = logging.getLogger(__name__)
+
+STRUCTURES = ("straight_tube", "tilted_tube", "bend_30deg", "s_bend", "helix", "palm_trunk")
+REACH_TOLERANCE_MM = 30.0
+
+
+def random_fault(rng: random.Random, t_max_s: float) -> Fault:
+    kind = rng.choice(sorted(FAULT_KINDS))
+    at = round(rng.uniform(1.0, t_max_s), 2)
+    dur = {
+        "sensor_no_echo": rng.uniform(0.05, 0.5),
+        "sensor_dead": rng.uniform(3.0, 15.0),
+        "sensor_stuck": rng.uniform(2.0, 10.0),
+        "sensor_spike": rng.uniform(5.0, 30.0),
+        "frame_loss": rng.uniform(2.0, 20.0),
+        "frame_corrupt": rng.uniform(2.0, 20.0),
+        "node_cut_off": rng.uniform(0.5, 5.0),
+        "node_restart": rng.uniform(0.1, 1.0),
+        "node_power_loss": rng.uniform(0.5, 5.0),
+        "host_silent": 0.0,
+        "leg_stall": rng.uniform(2.0, 10.0),
+        "clamp_no_reach": rng.uniform(2.0, 12.0),
+    }[kind]
+    return Fault(kind=kind, at_s=at, duration_s=round(dur, 2), ring=rng.choice("AB"),
+                 sensor=rng.randint(1, 3), leg=rng.randint(1, 6), node=rng.randint(1, 2),
+                 rate=round(rng.uniform(0.05, 0.3), 3),
+                 magnitude_mm=round(rng.choice((-1, 1)) * rng.uniform(10.0, 80.0), 1))
+
+
+def random_scenario(rng: random.Random, k: int) -> Scenario:
+    sc = load_scenario(rng.choice(STRUCTURES))
+    height = round(rng.uniform(150.0, 400.0), 0)
+    sc = sc.shortened(height)
+    sensors = dataclasses.replace(sc.sensors, noise_mm=round(rng.uniform(0.0, 1.5), 2))
+    t_max = 4.0 + height / 5.0  # faults within the climb (≈ 5 mm/s)
+    faults = tuple(random_fault(rng, t_max) for _ in range(rng.randint(1, 3)))
+    expect = dataclasses.replace(sc.expect, min_ascent_share=None)
+    return dataclasses.replace(sc, name=f"{sc.name}-soak{k}", seed=rng.randrange(1 << 30),
+                               sensors=sensors,
+                               faults=faults, expect=expect)
+
+
+def classify(report: dict[str, Any], target_mm: float) -> str:
+    if report["reached_height_mm"] >= target_mm - REACH_TOLERANCE_MM:
+        return "reached"
+    if report["faults"] and report["final_clamps_open"] == [0.0, 0.0]:
+        return "stopped_safely"
+    return "unrecovered"
+
+
+def soak(runs: int, seed: int, progress: bool = True) -> tuple[dict[str, Any], list[dict]]:
+    rng = random.Random(seed)
+    totals = {"runs": 0, "faults_injected": 0, "falls": 0, "collisions": 0,
+              "invariant_violations": 0, "unrecovered": 0, "reached_target": 0,
+              "stopped_safely": 0}
+    rows = []
+    t0 = time.perf_counter()
+    for k in range(runs):
+        sc = random_scenario(rng, k)
+        r = Simulation(sc, None, progress=False, auto_resume=True).run().report
+        outcome = classify(r, sc.target_height_mm)
+        totals["runs"] += 1
+        totals["faults_injected"] += len(r["faults_injected"])
+        totals["falls"] += r["falls"]
+        totals["collisions"] += r["collisions"]
+        totals["invariant_violations"] += len(r["invariant_violations"])
+        totals["reached_target" if outcome == "reached" else outcome] += 1
+        rows.append({"run": k, "scenario": sc.name, "seed": sc.seed,
+                     "noise_mm": sc.sensors.noise_mm, "target_mm": sc.target_height_mm,
+                     "faults": [dataclasses.asdict(f) for f in sc.faults],
+                     "outcome": outcome, "reached_mm": r["reached_height_mm"],
+                     "reported": r["faults"], "falls": r["falls"],
+                     "collisions": r["collisions"],
+                     "invariant_violations": r["invariant_violations"][:5],
+                     "final_state": r["final_state"]})
+        if progress:
+            print(f"soak {k + 1}/{runs}: {sc.name} {outcome} "
+                  f"({', '.join(f.kind for f in sc.faults)})", file=sys.stderr, flush=True)
+    n = max(totals["runs"], 1)
+    totals["ok_share"] = round((totals["reached_target"] + totals["stopped_safely"]) / n, 4)
+    totals["wall_time_s"] = round(time.perf_counter() - t0, 1)
+    return totals, rows
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.runs < 1:
+        print("ringclimb soak: --runs must be at least 1", file=sys.stderr)
+        return 2
+    totals, rows = soak(args.runs, args.seed, progress=not args.quiet)
+    text = json.dumps(totals, indent=2)
+    print(text)
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "soak.json").write_text(text + "\n")
+        (out / "soak_runs.json").write_text(json.dumps(rows, indent=1) + "\n")
+    safe = totals["falls"] == totals["collisions"] == totals["invariant_violations"] == 0
+    return 0 if safe and totals["ok_share"] >= 0.99 else 1
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("soak", help="randomised climbs with random faults: the safety soak",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--runs", type=int, default=20, help="number of runs (default 20)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the draw (default 1)")
+    p.add_argument("--out", default=None, help="folder for soak.json and soak_runs.json")
+    p.add_argument("--quiet", action="store_true", help="no per-run progress lines")
+    p.set_defaults(func=run)
+
+
+BENCH_RUNS = 200
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m hil.soak [--runs N] [--seed S] [--out DIR]`` (``make bench``: N = 200)."""
+    parser = argparse.ArgumentParser(prog="python -m hil.soak")
+    register(parser.add_subparsers(dest="cmd", required=True))
+    ns = parser.parse_args(["soak", "--runs", str(BENCH_RUNS), "--quiet", *(argv or [])])
+    return int(ns.func(ns))
+
+
+if __name__ == "__main__":
+    logging.basicConfig(level=logging.WARNING)
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,90 @@
+"""Faults injected into a climb in the loop (hil/faults.py, docs/faults.md).
+
+Each case climbs a straight tube 250 mm with one fault, the host's recovery policy on (after a
+fault, once the injected fault is over: `resume`, then climb what is left).  For every fault:
+no fall, no collision, no invariant violation; a fault that must be detected is reported with
+its code within its bound; the robot then reaches the target, or — where no safe automatic
+recovery exists — stays stopped with the fault reported and both rings clamped."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+from hil.faults import FAULT_KINDS, Fault
+from hil.scenario import load_scenario
+from hil.sim import Simulation
+
+CLIMB_MM = 250.0
+
+# kind -> (fault fields, fault code that must be reported or None, within s, reaches target)
+CASES: dict[str, tuple[dict, str | None, float, bool]] = {
+    "sensor_no_echo": ({"at_s": 3.0, "duration_s": 0.1, "ring": "B"}, None, 0.0, True),
+    "sensor_dead": ({"at_s": 3.0, "duration_s": 8.0, "ring": "B", "sensor": 2}, "2", 4.0, True),
+    "sensor_stuck": ({"at_s": 3.0, "duration_s": 8.0, "ring": "B", "sensor": 3}, None, 0.0,
+                     True),
+    "sensor_spike": ({"at_s": 2.0, "duration_s": 20.0, "ring": "B", "rate": 0.3,
+                      "magnitude_mm": 40.0}, None, 0.0, True),
+    "frame_loss": ({"at_s": 2.0, "duration_s": 20.0, "rate": 0.2}, None, 0.0, True),
+    "frame_corrupt": ({"at_s": 2.0, "duration_s": 20.0, "rate": 0.2}, None, 0.0, True),
+    "node_cut_off": ({"at_s": 5.0, "duration_s": 3.0, "node": 2}, "1", 1.5, True),
+    "node_restart": ({"at_s": 5.0, "duration_s": 1.0, "node": 1}, "21", 2.0, False),
+    "node_power_loss": ({"at_s": 5.0, "duration_s": 3.0, "node": 2}, None, 3.0, True),
+    "host_silent": ({"at_s": 3.0}, None, 0.0, True),
+    "leg_stall": ({"at_s": 4.0, "duration_s": 6.0, "leg": 2}, "6", 5.0, True),
+    "clamp_no_reach": ({"at_s": 2.0, "duration_s": 12.0, "ring": "B"}, "4", 10.0, True),
+}
+
+
+def test_every_fault_kind_has_a_case() -> None:
+    assert set(CASES) == set(FAULT_KINDS)
+
+
+def run_with(fault: Fault, ringfw: Path, monkeypatch: pytest.MonkeyPatch) -> dict:
+    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
+    sc = load_scenario("straight_tube").shortened(CLIMB_MM)
+    sc = dataclasses.replace(sc, faults=(fault,))
+    return Simulation(sc, None, progress=False, auto_resume=True).run().report
+
+
+@pytest.mark.parametrize("kind", list(CASES))
+def test_fault_is_detected_handled_safely_and_recovered(
+    kind: str, ringfw: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    fields, code, within_s, reaches = CASES[kind]
+    fault = Fault(kind=kind, **fields)
+    r = run_with(fault, ringfw, monkeypatch)
+    assert r["falls"] == 0 and r["collisions"] == 0, r
+    assert r["invariant_violations"] == [], r["invariant_violations"]
+    assert r["faults_injected"] and r["faults_injected"][0]["kind"] == kind
+    t0 = r["faults_injected"][0]["t_s"]
+    if code is not None:
+        hits = [f for f in r["faults"] if f["code"] == code]
+        assert hits, r["faults"]
+        assert t0 <= hits[0]["t_s"] <= t0 + within_s, (hits[0], t0)
+    if kind == "node_power_loss":
+        # node 2 gone: node 1 sees the lost centring or the stale clamp state, whichever its
+        # state waits for first
+        assert r["faults"] and t0 <= r["faults"][0]["t_s"] <= t0 + within_s, r["faults"]
+    if reaches:
+        assert r["reached_height_mm"] >= CLIMB_MM - 30.0, r["reached_height_mm"]
+        assert r["final_state"] in ("IDLE", "STOPPED"), r["final_state"]
+    else:
+        assert r["final_state"] == "FAULT"
+        assert r["final_clamps_open"] == [0.0, 0.0]  # stopped safely: both rings clamped
+    if kind == "host_silent":
+        assert r["returned_home_error_mm"] > 100.0  # the home command never went out
+
+
+def test_a_short_soak_is_safe(ringfw: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A handful of randomised runs (`ringclimb soak`; `make bench` runs 200): structures,
+    noise, one to three random faults each."""
+    from hil.soak import soak
+
+    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
+    totals, rows = soak(6, seed=11, progress=False)
+    assert totals["runs"] == 6 and totals["faults_injected"] >= 6
+    assert totals["falls"] == totals["collisions"] == totals["invariant_violations"] == 0, rows
+    assert totals["unrecovered"] == 0, [r for r in rows if r["outcome"] == "unrecovered"]

@@ -157,10 +157,7 @@ static bool fz_rx_id(uint32_t id)
     if (n == 2u && id == RINGCLIMB_CLAMP_REQUEST_N1_FRAME_ID) {
         return true;
     }
-    if (!g.sim) {
-        return false; /* simulation I/O exists only between the plant and a HIL node */
-    }
-    return id == RINGCLIMB_SIM_TICK_FRAME_ID ||
+    return (g.sim && id == RINGCLIMB_SIM_TICK_FRAME_ID) || /* a wall node ignores the time */
            id == RC_NODE_ID(RINGCLIMB_SIM_CLAMP_IN_N1_FRAME_ID, n) ||
            id == RC_NODE_ID(RINGCLIMB_SIM_ULTRASONIC_N1_FRAME_ID, n) ||
            (n == 1u && (id == RINGCLIMB_SIM_LEG_POS123_N1_FRAME_ID ||

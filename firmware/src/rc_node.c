@@ -23,8 +23,6 @@ _Static_assert(RINGCLIMB_SIM_CLAMP_IN_N2_FRAME_ID == RINGCLIMB_SIM_CLAMP_IN_N1_F
 
 #define RC_TARGET_ALL 15u
 #define RC_E2E_MAX_DELTA 2u
-#define RC_SIM_IO_FIRST 0x700u /* simulation I/O: between the HIL plant and a node in HIL mode */
-#define RC_SIM_IO_LAST 0x7EFu
 
 void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int len)
 {
@@ -539,8 +537,9 @@ void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t l
         return;
     }
     node->rx_frames++;
-    if (!node->sim_clock && can_id >= RC_SIM_IO_FIRST && can_id <= RC_SIM_IO_LAST) {
-        return; /* a node not started in HIL mode ignores simulation I/O (and the plant's time) */
+    if (!node->sim_clock && can_id == RINGCLIMB_SIM_TICK_FRAME_ID) {
+        return; /* a wall-clock node ignores the plant's time (its I/O still is the sim range:
+                 * the POSIX port has no other clamp, leg or sensor wiring) */
     }
     if (can_id == RINGCLIMB_HOST_COMMAND_FRAME_ID) {
         rc_node_rx_command(node, can_id, data, len);

@@ -1,11 +1,13 @@
 """Climb figures: per scenario, the paper's centring and the beam-aware one, with fixed and with
-adaptive Δ, each a full HIL run (hub, both firmware nodes, plant, oracles).
+adaptive Δ (all with the default axis steering), and the paper's whole method (its centring and
+its pose update), each a full HIL run (both firmware nodes, plant, oracles).
 
 ``python -m hil.bench_climb [--out DIR] [--height MM] [--scenarios NAME ...]`` writes and prints
 ``climb.json``: per scenario and variant ``ascent_mm_per_s``, ``intervals_per_m``,
-``ascent_share_of_bound`` (full cycles only), ``max_centring_error_mm``, ``result``, and the
-real-time factor of each run.  Runs are capped at ``--height`` (default 600 mm) to keep the bench
-to a few minutes; the default scenario's real-time factor is quoted from its capped run.
+``ascent_share_of_bound`` (full cycles only), ``max_centring_error_mm``, ``result`` (against the
+scenario's expectations), and the real-time factor of each run.  Every shipped structure runs at
+its full height unless ``--height`` caps the climbs; ``default_scenario_realtime_factor`` is the
+default scenario's run with the default settings.
 """
 
 from __future__ import annotations
@@ -25,16 +27,20 @@ VARIANTS = {
     "paper_fixed": {"centring": "paper", "adaptive": False},
     "paper_adaptive": {"centring": "paper", "adaptive": True},
     "beam_fixed": {"centring": "beam", "adaptive": False},
-    "beam_adaptive": {"centring": "beam", "adaptive": True},
+    "beam_adaptive": {"centring": "beam", "adaptive": True},  # the default settings
+    "paper_method": {"centring": "paper", "adaptive": True, "steering": "paper"},
 }
+SCENARIOS = ("straight_tube", "tilted_tube", "bend_30deg", "s_bend", "helix", DEFAULT_SCENARIO)
 
 
-def climb_figures(scenarios: list[str], height_mm: float) -> dict[str, object]:
+def climb_figures(scenarios: list[str], height_mm: float | None) -> dict[str, object]:
     out: dict[str, object] = {"height_cap_mm": height_mm, "scenarios": {}}
     for name in scenarios:
-        base = load_scenario(name).shortened(height_mm)
-        base = dataclasses.replace(base, expect=dataclasses.replace(base.expect,
-                                                                    min_ascent_share=None))
+        base = load_scenario(name)
+        if height_mm is not None:
+            base = base.shortened(height_mm)
+            base = dataclasses.replace(base, expect=dataclasses.replace(base.expect,
+                                                                        min_ascent_share=None))
         per: dict[str, object] = {}
         for variant, ctl in VARIANTS.items():
             sc = dataclasses.replace(base, control=dataclasses.replace(base.control, **ctl))
@@ -60,8 +66,9 @@ def climb_figures(scenarios: list[str], height_mm: float) -> dict[str, object]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("build/bench"))
-    ap.add_argument("--height", type=float, default=600.0, help="climb cap, mm")
-    ap.add_argument("--scenarios", nargs="*", default=["straight_tube", DEFAULT_SCENARIO])
+    ap.add_argument("--height", type=float, default=None,
+                    help="cap every climb at this many mm (default: full heights)")
+    ap.add_argument("--scenarios", nargs="*", default=list(SCENARIOS))
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     fig = climb_figures(args.scenarios, args.height)

@@ -11,7 +11,9 @@ and seed inject the same faults at the same ticks:
 * ``from_node(t, node, frames)`` / ``cut_off(t, node)`` — frames on the bus:
   ``frame_loss`` (each frame dropped with probability ``rate``), ``frame_corrupt`` (a bit of an
   end-to-end protected frame flipped with probability ``rate``: its CRC must catch it),
-  ``node_cut_off`` (the node neither sends nor receives, SimTick aside);
+  ``frame_delay`` (a node's frames reach the bus ``delay_ms`` late, in order), ``bus_restart``
+  (every frame lost while the bus is down), ``node_cut_off`` (the node neither sends nor
+  receives);
 * ``leg_setpoints(t, setpoints, positions)`` — ``leg_stall``: the leg stops where it is;
 * ``clamp_reaches(t, ring)`` — ``clamp_no_reach``: the ring's pads do not reach the surface;
 * ``node_events(t)`` — ``node_restart`` (the firmware process is killed, and started again
@@ -39,6 +41,8 @@ FAULT_KINDS: dict[str, str] = {
     "sensor_spike": "one sensor's readings jump by magnitude_mm with probability rate",
     "frame_loss": "every frame on the bus is lost with probability rate",
     "frame_corrupt": "a bit of each end-to-end protected frame flips with probability rate",
+    "frame_delay": "a node's frames reach the bus delay_ms late",
+    "bus_restart": "the bus (hub) restarts: every frame is lost while it is down",
     "node_cut_off": "a node neither sends nor receives",
     "node_restart": "a firmware process is killed and started again after duration_s",
     "node_power_loss": "a node is off for duration_s: its clamp springs shut, its legs stop",
@@ -65,6 +69,7 @@ class Fault:
     rate: float = param(0.1, lo=0.0, hi=1.0, doc="probability per frame or firing")
     magnitude_mm: float = param(50.0, lo=-1000.0, hi=1000.0, unit="mm",
                                 doc="size of a spike")
+    delay_ms: float = param(100.0, lo=0.0, hi=5000.0, unit="ms", doc="frame delay")
 
     def active(self, t: float) -> bool:
         return t >= self.at_s and (self.duration_s == 0.0 or t < self.at_s + self.duration_s)
@@ -91,6 +96,7 @@ class FaultInjector:
         self._stuck: dict[int, tuple[int, bool]] = {}
         self._started: set[int] = set()
         self._node_down: dict[int, bool] = {}
+        self._delayed: dict[int, list[tuple[float, int, bytes]]] = {}
 
     # ------------------------------------------------------------------ bookkeeping
     def _active(self, t: float, *kinds: str) -> list[tuple[int, Fault]]:
@@ -109,6 +115,8 @@ class FaultInjector:
             return f"ring {f.ring} sensor {f.sensor}"
         if f.kind in ("frame_loss", "frame_corrupt"):
             return f"rate {f.rate:g}"
+        if f.kind == "frame_delay":
+            return f"node {f.node}, {f.delay_ms:g} ms"
         if f.kind in ("node_cut_off", "node_restart", "node_power_loss"):
             return f"node {f.node}"
         if f.kind == "leg_stall":
@@ -143,9 +151,15 @@ class FaultInjector:
 
     def _bus(self, t: float, node: int, frames: list[tuple[int, bytes]]
              ) -> list[tuple[int, bytes]]:
-        active = self._active(t, "frame_loss", "frame_corrupt", "node_cut_off")
+        held = self._delayed.get(node)
+        due: list[tuple[int, bytes]] = []
+        if held:
+            due = [(fid, data) for ready, fid, data in held if ready <= t + 1e-9]
+            self._delayed[node] = [h for h in held if h[0] > t + 1e-9]
+        active = self._active(t, "frame_loss", "frame_corrupt", "node_cut_off", "frame_delay",
+                              "bus_restart")
         if not active:
-            return frames
+            return due + frames if due else frames
         out = []
         for fid, data in frames:
             if fid in SIM_RANGE:
@@ -153,8 +167,12 @@ class FaultInjector:
                 continue
             keep = True
             for _, f in active:
-                cut = f.kind == "node_cut_off" and f.node == node
-                if cut or (f.kind == "frame_loss" and self._rng.random() < f.rate):
+                cut = (f.kind == "node_cut_off" and f.node == node) or f.kind == "bus_restart"
+                if f.kind == "frame_delay" and f.node == node and keep:
+                    self._delayed.setdefault(node, []).append((t + f.delay_ms / 1000.0, fid,
+                                                               data))
+                    keep = False
+                elif cut or (f.kind == "frame_loss" and self._rng.random() < f.rate):
                     keep = False
                 elif (f.kind == "frame_corrupt" and fid in self.protected_ids and data
                       and self._rng.random() < f.rate):
@@ -164,7 +182,7 @@ class FaultInjector:
                     data = bytes(b)
             if keep:
                 out.append((fid, data))
-        return out
+        return due + out
 
     def from_node(self, t: float, node: int, frames: list[tuple[int, bytes]]
                   ) -> list[tuple[int, bytes]]:

@@ -49,6 +49,8 @@ def random_fault(rng: random.Random, t_max_s: float) -> Fault:
         "frame_loss": rng.uniform(2.0, 20.0),
         "frame_corrupt": rng.uniform(2.0, 20.0),
         "node_cut_off": rng.uniform(0.5, 5.0),
+        "frame_delay": rng.uniform(1.0, 10.0),
+        "bus_restart": rng.uniform(0.2, 3.0),
         "node_restart": rng.uniform(0.1, 1.0),
         "node_power_loss": rng.uniform(0.5, 5.0),
         "host_silent": 0.0,
@@ -58,7 +60,8 @@ def random_fault(rng: random.Random, t_max_s: float) -> Fault:
     return Fault(kind=kind, at_s=at, duration_s=round(dur, 2), ring=rng.choice("AB"),
                  sensor=rng.randint(1, 3), leg=rng.randint(1, 6), node=rng.randint(1, 2),
                  rate=round(rng.uniform(0.05, 0.3), 3),
-                 magnitude_mm=round(rng.choice((-1, 1)) * rng.uniform(10.0, 80.0), 1))
+                 magnitude_mm=round(rng.choice((-1, 1)) * rng.uniform(10.0, 80.0), 1),
+                 delay_ms=round(rng.uniform(10.0, 400.0), 0))
 
 
 def random_scenario(rng: random.Random, k: int) -> Scenario:

@@ -23,7 +23,7 @@ CLIMB_MM = 250.0
 CASES: dict[str, tuple[dict, str | None, float, bool]] = {
     "sensor_no_echo": ({"at_s": 3.0, "duration_s": 0.1, "ring": "B"}, None, 0.0, True),
     "sensor_dead": ({"at_s": 3.0, "duration_s": 8.0, "ring": "B", "sensor": 2}, "2", 4.0, True),
-    "sensor_stuck": ({"at_s": 3.0, "duration_s": 8.0, "ring": "B", "sensor": 3}, None, 0.0,
+    "sensor_stuck": ({"at_s": 3.0, "duration_s": 8.0, "ring": "B", "sensor": 3}, "2", 4.0,
                      True),
     "sensor_spike": ({"at_s": 2.0, "duration_s": 20.0, "ring": "B", "rate": 0.3,
                       "magnitude_mm": 40.0}, None, 0.0, True),

@@ -44,7 +44,9 @@ typedef struct {
 typedef struct {
     /* own ultrasonic sensors and the latest fit of them */
     int32_t us_um[RC_SENSORS];
-    uint8_t us_echo;          /* bit k: sensor k+1 returned an echo */
+    uint8_t us_echo;          /* bit k: sensor k+1 returned an echo (and is not stuck) */
+    uint8_t us_same[RC_SENSORS]; /* frames sensor k+1 did not change while another did */
+    uint8_t us_stuck;         /* bit k: sensor k+1 is taken as stuck (see rc_ring.c) */
     bool us_valid;
     int fit_code;             /* RC_OK or the fit's error */
     bool fit_beam;            /* the fit is the beam-aware estimate (else the plain one) */

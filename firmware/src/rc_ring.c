@@ -8,6 +8,7 @@
 #include "ringclimb_e2e_ids.h"
 
 #define RC_RING_NEUTRAL_TOL_UM 2000 /* legs within this of each other: the neutral pose */
+#define RC_RING_STUCK_FRAMES 12u     /* a sensor unchanged this long while others change */
 
 #define RC_CLAMP_STATE_PERIOD_MS 50u
 #define RC_PROGRESS_PERIOD_MS 500u
@@ -28,6 +29,10 @@ void rc_ring_init(rc_node_t *node)
         io->b_set_us[i] = 0;
     }
     io->us_echo = 0;
+    io->us_stuck = 0;
+    for (int k = 0; k < RC_SENSORS; ++k) {
+        io->us_same[k] = 0;
+    }
     io->us_valid = false;
     io->fit_code = RC_ERR_RANGE;
     io->fit_beam = false;
@@ -104,10 +109,28 @@ static void rc_ring_rx_ultrasonic(rc_node_t *node, uint32_t id, const uint8_t *d
     }
     (void)ringclimb_sim_ultrasonic_n1_unpack(&m, data, len);
     rc_ring_io_t *io = &node->io;
-    io->us_um[0] = (int32_t)m.us1_um;
-    io->us_um[1] = (int32_t)m.us2_um;
-    io->us_um[2] = (int32_t)m.us3_um;
+    int32_t us[RC_SENSORS] = {(int32_t)m.us1_um, (int32_t)m.us2_um, (int32_t)m.us3_um};
+    /* A stuck sensor: its reading stays the same, to the µm, while the others' keep changing
+     * (they fire in turn; noise or motion changes every reading).  After RC_RING_STUCK_FRAMES
+     * such frames it counts as silent until its reading changes again. */
+    uint8_t changed = 0;
+    for (int k = 0; k < RC_SENSORS; ++k) {
+        changed |= (uint8_t)((us[k] != io->us_um[k] ? 1u : 0u) << k);
+    }
+    io->us_stuck = 0;
+    for (int k = 0; k < RC_SENSORS; ++k) {
+        if ((changed >> k) & 1u) {
+            io->us_same[k] = 0;
+        } else if (changed != 0u && io->us_same[k] < UINT8_MAX) {
+            io->us_same[k]++;
+        }
+        if (io->us_same[k] >= RC_RING_STUCK_FRAMES) {
+            io->us_stuck |= (uint8_t)(1u << k);
+        }
+        io->us_um[k] = us[k];
+    }
     io->us_echo = (uint8_t)((m.echo1 & 1u) | ((m.echo2 & 1u) << 1) | ((m.echo3 & 1u) << 2));
+    io->us_echo &= (uint8_t)~io->us_stuck;
     io->us_valid = true;
     rc_ring_fit(node);
 }

@@ -32,9 +32,8 @@ rc_cm4_vectors:
     .word 0                     /* reserved */
     .word rc_cm4_fault_entry    /* PendSV */
     .word rc_cm4_fault_entry    /* SysTick (its interrupt is never enabled) */
-    .rept 32
-    .word rc_cm4_fault_entry    /* external interrupts 0..31: none is enabled */
-    .endr
+    /* No entries for external interrupts: these images enable none in the NVIC (all are
+     * disabled out of reset), so none can be taken; the code follows the 16 system vectors. */
     .size rc_cm4_vectors, . - rc_cm4_vectors
 
     .section .text.rc_cm4_reset, "ax", %progbits

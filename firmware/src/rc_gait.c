@@ -15,6 +15,7 @@
 #define RC_GAIT_FEEDBACK_UM 100000      /* axis steering: offset feedback baseline past the step */
 #define RC_GAIT_KAPPA_BASE_UM 30000     /* curvature: the shortest travel a turn is divided by */
 #define RC_GAIT_OFFSET_MAX_UM 10000     /* a centring offset beyond this is an outlier */
+#define RC_GAIT_KAPPA_BEND 150          /* µrad/mm (radius < 6.7 m): a bend, for the centring */
 
 /* ---------------------------------------------------------------- frame helpers */
 
@@ -201,7 +202,11 @@ static int rc_gait_candidate_axis(const rc_gait_t *g, const rc_pose_t *phase, in
         if (c1 > INT32_MAX || c1 < INT32_MIN) {
             return RC_ERR_OVERFLOW;
         }
-        virt.p_um[c] = (int32_t)c1;
+        /* on a nearly straight structure the ring moves half way to the measured centre (a
+         * measurement's noise is halved in the position, a real offset is gone after a few
+         * intervals); in a bend all the way (the offset there is mostly the bend's lag) */
+        virt.p_um[c] = (int32_t)(phase->p_um[c] + off[c] / (g->kappa_urad_mm > RC_GAIT_KAPPA_BEND
+                                                                 ? 1 : 2));
         u[c] = c1;
     }
     u[0] -= g->fix_dx_um;

@@ -185,8 +185,9 @@ static int rc_gait_candidate_paper(const rc_gait_t *g, const rc_params_t *p,
  * t += (c1 - p) / (step_prev + 100 mm) (the 100 mm keep short, noisy steps from steering hard).
  * The chord alone would leave a ring tilted by half the bend between the rings, the mirror alone
  * passes the fixed ring's error on undamped; the offset feedback removes what both leave.  The
- * ring moves to c1 + delta t with normal t: a centring correction shifts it without tilting it,
- * and the direction carries the sensors' noise divided by the ring spacing, not by the step. */
+ * ring moves to c1' + delta t with normal t, c1' half way from p to c1 on a nearly straight
+ * structure and c1 itself in a bend: a centring correction shifts it without tilting it, and
+ * the direction carries the sensors' noise divided by the ring spacing, not by the step. */
 static int rc_gait_candidate_axis(const rc_gait_t *g, const rc_pose_t *phase, int32_t dx_um,
                                   int32_t dy_um, int32_t delta_um, rc_pose_t *cand)
 {

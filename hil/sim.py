@@ -241,6 +241,7 @@ class Simulation:
                           NodeState.FAULT)
         idle_since: float | None = None
         halted_since: float | None = None
+        climbed = False
         a_was_open = False
         cycles = 0
         start = bus.start
@@ -252,8 +253,14 @@ class Simulation:
                 if active and settled and t - last_sent_t > 0.5:
                     active = False
                     last_done_t = t
-                hold_queue = (self.auto_resume and state["node1"] == NodeState.FAULT
-                              and not any(c.command == "resume" for c in queue))
+                # the recovery policy keeps the rest of the plan (home) while a fault is being
+                # recovered from, or while the robot is short of its target after a climb
+                recovering = (self.auto_resume and injector is not None and climbed
+                              and self.resumes < MAX_RESUMES)
+                short = sc.target_height_mm - self.reached_mm > 30.0
+                hold_queue = recovering and bool(queue) and queue[0].command not in (
+                    "resume", "climb") and (state["node1"] == NodeState.FAULT
+                                            or (short and settled and not active))
                 if queue and not hold_queue:
                     cmd = queue[0]
                     base = last_done_t if cmd.after == "previous_done" else 0.0
@@ -279,6 +286,7 @@ class Simulation:
                             unacked[seq] = (signals, t, 1)
                         log.info("t=%.2f s: %s %s via %s", t, cmd.command, cmd.mm or "",
                                  cmd.via)
+                        climbed = climbed or cmd.command == "climb"
                         active = True
                         last_sent_t = t
                 if injector is not None:
@@ -319,6 +327,18 @@ class Simulation:
                 halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
                 if plant.fallen:
                     break
+                short = sc.target_height_mm - self.reached_mm > 30.0
+                if (recovering and settled and not halted and not active and short
+                        and injector is not None and not injector.any_active(t)
+                        and not any(c.command == "climb" for c in queue)):
+                    # the job ended short of its target without a fault (a node restarted and
+                    # forgot it): climb the rest
+                    self.resumes += 1
+                    left = sc.target_height_mm - self.reached_mm
+                    queue = [Command(command="climb", mm=round(left, 1), at_s=0.5,
+                                     after="previous_done"), *queue]
+                    last_done_t = t
+                    log.info("t=%.2f s: short of the target: climb the %.0f mm left", t, left)
                 if (halted and self.auto_resume and self.resumes < MAX_RESUMES
                         and not (injector is not None and injector.any_active(t))
                         and not any(c.command == "resume" for c in queue)):
@@ -332,8 +352,8 @@ class Simulation:
                     active = False
                     last_done_t = t
                     log.info("t=%.2f s: fault: resume and climb the %.0f mm left", t, left)
-                waiting = (halted and self.auto_resume and self.resumes < MAX_RESUMES
-                           and injector is not None and injector.will_clear(t))
+                waiting = (recovering and (halted or short) and injector is not None
+                           and injector.will_clear(t))
                 if halted and not waiting and not any(c.command == "resume" for c in queue):
                     halted_since = t if halted_since is None else halted_since
                     if t - halted_since > 1.0:

@@ -80,7 +80,9 @@ def random_scenario(rng: random.Random, k: int) -> Scenario:
 def classify(report: dict[str, Any], target_mm: float) -> str:
     if report["reached_height_mm"] >= target_mm - REACH_TOLERANCE_MM:
         return "reached"
-    if report["faults"] and report["final_clamps_open"] == [0.0, 0.0]:
+    reported = bool(report["faults"]) or report["final_state"] == "FAULT"  # FaultReport or the
+    # heartbeat's state and fault bits (a FaultReport is sent once; a lossy bus can drop it)
+    if reported and report["final_clamps_open"] == [0.0, 0.0]:
         return "stopped_safely"
     return "unrecovered"
 

@@ -26,6 +26,11 @@ class PlantBus:
         codec = Codec.of(self.db)
         self._enc = {name: (m.frame_id, codec.by_name[name].encode) for name, m in
                      self._msgs.items() if name.startswith("Sim")}
+        # what apply() does with a node output: 0/1 the legs 1-3/4-6, 2/3 the clamp of ring A/B
+        self._apply = {name: (0 if "123" in name else 1) for name in self._msgs
+                       if name.startswith("SimLegSet")}
+        self._apply |= {name: (2 if name.endswith("N1") else 3) for name in self._msgs
+                        if name.startswith("SimClampOut")}
         self.setpoints_10um: list[int | None] = [None] * 6
         self.legs_enabled = False
         self.release = [False, False]
@@ -34,15 +39,20 @@ class PlantBus:
 
     def inputs(self) -> list[tuple[int, bytes]]:
         o = self.out
-        frames: list[tuple[int, bytes]] = []
         tick_low = o.tick & 0xFF
         enc = self._enc
-        for name, first, shift in (("SimLegPos123_N1", 0, 0), ("SimLegPos456_N1", 3, 3)):
-            fid, encode = enc[name]
-            sig = {f"Leg{first + i + 1}Pos_10um": int(o.leg_pos_10um[first + i]) for i in range(3)}
-            sig |= {"TickLow": tick_low, "EndStop": (o.leg_end_stop >> shift) & 7,
-                    "DriveFault": (o.leg_drive_fault >> shift) & 7}
-            frames.append((fid, encode(sig)))
+        pos = o.leg_pos_10um
+        stop, fault = o.leg_end_stop, o.leg_drive_fault
+        fid, encode = enc["SimLegPos123_N1"]
+        frames = [(fid, encode({
+            "Leg1Pos_10um": int(pos[0]), "Leg2Pos_10um": int(pos[1]),
+            "Leg3Pos_10um": int(pos[2]), "TickLow": tick_low, "EndStop": stop & 7,
+            "DriveFault": fault & 7}))]
+        fid, encode = enc["SimLegPos456_N1"]
+        frames.append((fid, encode({
+            "Leg4Pos_10um": int(pos[3]), "Leg5Pos_10um": int(pos[4]),
+            "Leg6Pos_10um": int(pos[5]), "TickLow": tick_low, "EndStop": (stop >> 3) & 7,
+            "DriveFault": (fault >> 3) & 7})))
         for r, node in ((0, 1), (1, 2)):
             fid, encode = enc[f"SimClampIn_N{node}"]
             frames.append((fid, encode({
@@ -53,20 +63,25 @@ class PlantBus:
             if self.faults is not None:
                 us, echo = self.faults.sensor(self.plant.t_us / 1e6, r, [int(u) for u in us],
                                               [bool(e) for e in echo])
+            e0, e1, e2 = bool(echo[0]), bool(echo[1]), bool(echo[2])
             frames.append((fid, encode({
-                "Us1_um": int(us[0]) if echo[0] else 0, "Us2_um": int(us[1]) if echo[1] else 0,
-                "Us3_um": int(us[2]) if echo[2] else 0,
-                "Echo1": int(echo[0]), "Echo2": int(echo[1]), "Echo3": int(echo[2])})))
+                "Us1_um": int(us[0]) if e0 else 0, "Us2_um": int(us[1]) if e1 else 0,
+                "Us3_um": int(us[2]) if e2 else 0,
+                "Echo1": int(e0), "Echo2": int(e1), "Echo3": int(e2)})))
         return frames
 
     def apply(self, name: str, signals: dict[str, int]) -> None:
-        if name.startswith("SimLegSet"):
-            first = 0 if "123" in name else 3
-            for i in range(3):
-                self.setpoints_10um[first + i] = int(signals[f"Leg{first + i + 1}Set_10um"])
+        kind = self._apply.get(name)
+        if kind is None:
+            return
+        if kind < 2:  # SimLegSet123 / SimLegSet456
+            first = 3 * kind
+            sp = self.setpoints_10um
+            for i in range(first, first + 3):
+                sp[i] = int(signals[f"Leg{i + 1}Set_10um"])
             self.legs_enabled = bool(signals["Enable"])
-        elif name.startswith("SimClampOut"):
-            self.release[0 if name.endswith("N1") else 1] = bool(signals["Release"])
+        else:  # SimClampOut_N1 / _N2
+            self.release[kind - 2] = bool(signals["Release"])
 
     def advance(self, dt_s: float) -> None:
         sp = None

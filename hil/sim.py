@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from hil.faults import FaultInjector
+from hil.oracle_worker import OracleWorker
 from hil.oracles import Oracles
 from hil.plant_bus import PlantBus
 from hil.reference.ik import neutral_height_range
@@ -131,6 +132,9 @@ class Simulation:
             raise FileNotFoundError(f"{fw} not found: run `make firmware` first")
         params = firmware_params(self.sc)
         t_wall0 = time.perf_counter()
+        # the oracle sets are checked in batches by a second process (hil.oracle_worker),
+        # started before the bus and the nodes so that it holds none of their descriptors
+        self._oracle_worker = OracleWorker(self.sc.robot, database())
         bus = SimBus("127.0.0.1", 0, "vcan0")
         spec = f"socketcand:127.0.0.1:{bus.port}:vcan0"
         procs = self._procs = {}
@@ -157,6 +161,7 @@ class Simulation:
                 except subprocess.TimeoutExpired:
                     p.kill()
             bus.close()
+            self._oracle_worker.close()  # after finish(): nothing left to stop
 
     def _run(self, simbus: SimBus, consoles: dict[int, str], params: dict[str, int],
              t_wall0: float) -> SimResult:
@@ -168,7 +173,8 @@ class Simulation:
         self.injector = injector
         bus = PlantBus(plant, injector)
         simbus.faults = injector
-        oracles = Oracles(sc.robot)
+        oracle_worker = self._oracle_worker
+        oracles = oracle_worker.oracles
         decoder = FastTelemetryDecoder(db)
         state: dict[str, Any] = {"node1": NodeState.BOOT, "faults": [], "param_errors": []}
         # only these produce objects the oracles or the run's state look at; the others are
@@ -178,21 +184,16 @@ class Simulation:
         wanted = {m.frame_id for m in db.messages
                   if m.name in used or split_name(m.name)[0] in used}
         lengths = {m.frame_id: (m.name, m.length) for m in db.messages}
-        # The oracles' sets are checked while the nodes compute the next tick (the runner's
-        # idle hook): the same checks with the same simulated times, off the critical path.
+        # The oracles' sets go to the oracle process in batches (their lengths checked here,
+        # as the decoder would): the same checks with the same simulated times, in order.
         oracle_ids = {m.frame_id for m in db.messages
                       if split_name(m.name)[0] in ("Centring", "IkPose", "IkLegs")}
-        pending: list[tuple[int, bytes, float]] = []
         # CAN commands not yet acknowledged: Seq -> (signals, time sent, tries); resent with the
         # same Seq (a node re-acks a retried Seq without acting twice) until acked
         unacked: dict[int, tuple[dict[str, int], float, int]] = {}
 
         def check_pending() -> None:
-            for fid, data, t in pending:
-                for obj in decoder.decode(fid, data, t):
-                    oracles.feed(obj, t)
-            pending.clear()
-            bus.idle()  # the plant's invariants of the last tick, likewise
+            bus.idle()  # the plant's invariants of the last tick, while the nodes compute
 
         def on_frame(fid: int, data: bytes, t: float) -> None:
             if fid not in wanted:
@@ -201,7 +202,10 @@ class Simulation:
                     raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
                 return
             if fid in oracle_ids:
-                pending.append((fid, data, t))
+                name, length = lengths[fid]
+                if len(data) != length:
+                    raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
+                oracle_worker.add(fid, data, t)
                 return
             for obj in decoder.decode(fid, data, t):
                 if isinstance(obj, Heartbeat) and obj.node == 1:
@@ -353,6 +357,7 @@ class Simulation:
                 serial_link.close()
             ls.close()
         check_pending()
+        oracle_worker.finish()
         # climbing cycles only (homing and descents move down), and only full ones: not the
         # first (it starts from the placement height) nor the last (it stops at the target)
         climbing = [float(a) for a in np.diff(cycle_s) * 1e3 if a > 0]

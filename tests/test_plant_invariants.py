@@ -159,3 +159,39 @@ def test_true_centring_error_on_a_bend_tilted_ring() -> None:
     assert t.section_m[1] == pytest.approx(xy, abs=2e-9)
     assert t.centring_error_m[1] == pytest.approx(math.hypot(*xy), abs=2e-9)
     assert t.s_m[1] == pytest.approx(s, abs=1e-7)
+
+
+def test_the_monitors_quick_test_passes_exactly_the_ticks_without_findings() -> None:
+    """InvariantMonitor skips check_tick when its quick test says every invariant holds: over
+    random states near every limit (stroke ± its tolerance, the dead band, zero gaps, NaN) the
+    quick test passes a state only when check_tick finds nothing, and passes every state
+    without findings that has no NaN."""
+    from hil.plant.invariants import _all_hold
+
+    rng = np.random.default_rng(11)
+    lo, hi = ROBOT.leg_min_um * 1e-6, ROBOT.leg_max_um * 1e-6
+    edges = [lo, hi, lo - 1e-9, hi + 1e-9, lo - 2e-9, hi + 2e-9, 0.45, math.nan]
+    both = passed = 0
+    for _ in range(4000):
+        lengths = np.where(rng.random(6) < 0.15, rng.choice(edges, 6), rng.uniform(lo, hi, 6))
+        sp = None
+        if rng.random() < 0.9:
+            near = lengths + rng.choice([0.0, 5e-6, 10e-6, 10e-6 + 1e-12, 2e-5], 6)
+            sp = np.where(rng.random(6) < 0.1, rng.choice(edges, 6), near)
+        holding = (bool(rng.random() < 0.9), bool(rng.random() < 0.5))
+        gaps = tuple(float(g) for g in rng.choice([0.05, 0.0, -1e-4, 1e-12, math.nan], 2,
+                                                  p=[0.8, 0.05, 0.05, 0.05, 0.05]))
+        st = _state(holding=holding, leg_lengths_m=lengths, leg_setpoints_m=sp,
+                    legs_enabled=bool(rng.random() < 0.9), ring_gap_m=gaps,
+                    fallen=bool(rng.random() < 0.02),
+                    kinematics_error="singular" if rng.random() < 0.02 else "")
+        quick, found = _all_hold(st, ROBOT, 10e-6), check_tick(st, ROBOT, 10e-6)
+        if quick:
+            passed += 1
+            assert found == [], (st, found)
+        has_nan = bool(np.isnan(lengths).any() or (sp is not None and np.isnan(sp).any())
+                       or any(math.isnan(g) for g in gaps))
+        if not found and not has_nan:
+            assert quick, st
+        both += holding[0] and holding[1]
+    assert passed > 300 and both > 1000  # the states reach both sides of every test

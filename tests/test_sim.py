@@ -124,6 +124,35 @@ def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
     assert r["result"] == "pass", r["checks"]
     assert r["invariant_violations"] == [] and r["falls"] == 0 and r["collisions"] == 0
     assert r["ik_max_err_um"] <= 1.0 and r["fit_max_err_um"] <= 1.0
+    # the oracle process checked every interval of the trace, as a check in this process does
+    stats = recheck_oracles(tmp_path / "trace.log", scenario)
+    assert stats.ik_checked == r["ik_checked"] == r["intervals"] and stats.ik_checked > 0
+    assert stats.fit_checked == r["fit_checked"] and stats.fit_checked > 0
+    assert (stats.ik_max_err_um, stats.fit_max_err_um) == (r["ik_max_err_um"],
+                                                           r["fit_max_err_um"])
+    assert stats.failures[:20] == r["oracle_failures"]
+
+
+def recheck_oracles(trace: Path, scenario: str):
+    """The oracles over a trace's Centring/IkPose/IkLegs frames, in this process."""
+    from hil.oracle_worker import OracleWorker
+    from hil.scenario import load_scenario
+    from host.telemetry import split_name
+    from protocol.db import database
+
+    db = database()
+    ids = {m.frame_id for m in db.messages
+           if split_name(m.name)[0] in ("Centring", "IkPose", "IkLegs")}
+    worker = OracleWorker(load_scenario(scenario).robot, db, process=False)
+    assert worker.in_process
+    for line in trace.read_text().splitlines():
+        stamp, _, frame = line.split(" ")
+        fid_hex, data_hex = frame.split("#")
+        fid = int(fid_hex, 16)
+        if fid in ids:
+            secs, usecs = stamp.strip("()").split(".")
+            worker.add(fid, bytes.fromhex(data_hex), (int(secs) * 1_000_000 + int(usecs)) / 1e6)
+    return worker.finish()
 
 
 def test_same_scenario_and_seed_give_a_byte_identical_trace(tmp_path: Path, ringfw: Path) -> None:

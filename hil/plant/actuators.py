@@ -99,8 +99,8 @@ class LegActuators:
 
     def _at_stop(self) -> BoolArray:
         eps = 1e-12
-        return (self.position_m <= self.stop_min_m + eps) | (self.position_m >= self.stop_max_m
-                                                             - eps)
+        lo, hi = self.stop_min_m + eps, self.stop_max_m - eps
+        return np.array([x <= lo or x >= hi for x in self.position_m.tolist()])
 
     def command_error_m(self, setpoints_m: FloatArray | None) -> float:
         """Largest ``|setpoint − position|`` (m), 0 without setpoints."""
@@ -120,19 +120,27 @@ class LegActuators:
         if sp is None or not enable or blocked:
             self.at_stop = self._at_stop()
             return False
-        # np.minimum/np.maximum: what np.clip computes, without its per-call overhead
-        target = np.minimum(np.maximum(sp, self.stop_min_m), self.stop_max_m)
+        # Per leg in Python floats (six legs: cheaper than numpy's per-call overhead); the
+        # same operations as np.minimum/np.maximum/np.where, so the same bits:
+        # target = clip(sp, stops), delta = clip(target - pos, ±vmax), a stalled leg holds,
+        # and a leg within this step's reach of its target lands exactly on it.
+        lo, hi = self.stop_min_m, self.stop_max_m
         vmax = self.speed_m_s * dt_us * 1e-6
-        delta = np.minimum(np.maximum(target - self.position_m, -vmax), vmax)
-        if self.stalled.any():
-            delta = np.where(self.stalled, 0.0, delta)
-        if not delta.any():
+        pos = self.position_m.tolist()
+        stalled = self.stalled.tolist()
+        new = []
+        moved = False
+        for x, s_i, st in zip(pos, sp.tolist(), stalled, strict=True):
+            target = min(max(s_i, lo), hi)
+            d = target - x
+            delta = 0.0 if st else min(max(d, -vmax), vmax)
+            if delta != 0.0:
+                moved = True
+            new.append(target if (abs(d) <= vmax and not st) else x + delta)
+        if not moved:
             self.at_stop = self._at_stop()
             return False
-        # land exactly on the target when it is within this step's reach
-        arrive = np.abs(target - self.position_m) <= vmax
-        new = np.where(arrive & ~self.stalled, target, self.position_m + delta)
-        self.position_m = new
+        self.position_m = np.array(new)
         self.at_stop = self._at_stop()
         return True
 
@@ -148,8 +156,10 @@ class LegActuators:
 
     @property
     def reported_10um(self) -> tuple[int, ...]:
-        """Position feedback in 10 µm units (the DBC's ``LegNPos_10um``)."""
-        return tuple(np.rint(self.reported_m * 1e5).astype(np.int64).tolist())
+        """Position feedback in 10 µm units (the DBC's ``LegNPos_10um``); :attr:`reported_m`'s
+        arithmetic in Python floats (``round`` rounds half to even as ``np.rint`` does)."""
+        q = self.quantum_m
+        return tuple(round(round(x / q) * q * 1e5) for x in self.position_m.tolist())
 
     @property
     def end_stop_mask(self) -> int:

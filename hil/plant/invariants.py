@@ -136,6 +136,32 @@ def check_tick(state: TickState, robot: Robot, deadband_m: float = 10 * UM) -> l
     return out
 
 
+def _all_hold(state: TickState, robot: Robot, deadband_m: float) -> bool:
+    """True only when :func:`check_tick` has no finding for ``state`` (a cheaper test of the
+    common tick in Python floats; False sends the tick to :func:`check_tick`, so a NaN or any
+    doubt just takes the full check)."""
+    hold_a, hold_b = state.holding
+    if state.fallen or not (hold_a or hold_b) or state.kinematics_error:
+        return False
+    lo, hi = robot.leg_min_um * UM - 1e-9, robot.leg_max_um * UM + 1e-9
+    lengths = state.leg_lengths_m.tolist() if isinstance(state.leg_lengths_m, np.ndarray) \
+        else [float(x) for x in state.leg_lengths_m]
+    for x in lengths:
+        if not lo <= x <= hi:
+            return False
+    sp = state.leg_setpoints_m
+    if sp is not None:
+        spl = sp.tolist() if isinstance(sp, np.ndarray) else [float(x) for x in sp]
+        for x in spl:
+            if not lo <= x <= hi:
+                return False
+        if hold_a and hold_b and state.legs_enabled:
+            for a, b in zip(spl, lengths, strict=True):
+                if not abs(a - b) <= deadband_m:
+                    return False
+    return all(gap > 0.0 for gap in state.ring_gap_m)
+
+
 def _worse(kind: str, a: float, b: float) -> float:
     """The worse of two values of a kind (smaller gap, larger excursion or error)."""
     if kind == "ring_contact":
@@ -164,6 +190,9 @@ class InvariantMonitor:
                 self.max_centring_error_m[r] = max(self.max_centring_error_m[r],
                                                    state.centring_error_m[r])
             self.min_gap_m[r] = min(self.min_gap_m[r], state.ring_gap_m[r])
+        if _all_hold(state, self.robot, self.deadband_m):
+            self._open.clear()  # every open episode ends
+            return []
         found = check_tick(state, self.robot, self.deadband_m)
         seen: set[tuple[str, str]] = set()
         new: list[Violation] = []

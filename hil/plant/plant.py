@@ -547,11 +547,16 @@ class Plant:
                 self._us_t[r][k] = tf
                 out.append(SensorEvent(r, k, tf, vu, echo, true))
         if out:
-            self._us_um = tuple(tuple(int(round(v * 1e6)) if e else 0
-                                      for v, e in zip(vs, es, strict=True))
-                                for vs, es in zip(self._us_m, self._us_echo, strict=True))
-            self._us_echo_t = (tuple(self._us_echo[0]), tuple(self._us_echo[1]))
-            self._us_t_t = (tuple(self._us_t[0]), tuple(self._us_t[1]))
+            # the latest readings as tuples (rebuilt for the rings that fired only)
+            um, echo_t, t_t = list(self._us_um), list(self._us_echo_t), list(self._us_t_t)
+            for r in {e.ring for e in out}:
+                um[r] = tuple([int(round(v * 1e6)) if e else 0
+                               for v, e in zip(self._us_m[r], self._us_echo[r], strict=True)])
+                echo_t[r] = tuple(self._us_echo[r])
+                t_t[r] = tuple(self._us_t[r])
+            self._us_um = (um[0], um[1])
+            self._us_echo_t = (echo_t[0], echo_t[1])
+            self._us_t_t = (t_t[0], t_t[1])
         return tuple(out)
 
     # ---- outputs and truth ------------------------------------------------------------------
@@ -563,6 +568,7 @@ class Plant:
         ev = self._last_events if events is None else events
         pads = (Clamp.contact_mask(self._contacts(0)), Clamp.contact_mask(self._contacts(1)))
         us_um = self._us_um
+        rings = {e.ring for e in ev}
         return PlantOutputs(
             tick=self.tick, t_us=self.t_us, leg_pos_10um=self.legs.reported_10um,
             leg_end_stop=self.legs.end_stop_mask, leg_drive_fault=self.legs.drive_fault_mask,
@@ -571,7 +577,7 @@ class Plant:
             open_switch=(self.clamps[0].open_switch, self.clamps[1].open_switch),
             us_um=(us_um[0], us_um[1]),
             us_echo=self._us_echo_t, us_time_us=self._us_t_t,
-            us_updated=(any(e.ring == 0 for e in ev), any(e.ring == 1 for e in ev)),
+            us_updated=(0 in rings, 1 in rings),
             events=ev, new_violations=new_violations, fallen=self.fallen,
         )
 

@@ -211,6 +211,47 @@ def test_singularity_guard_any_threshold(core: Core, robot: Robot, cond_max: int
     assert np.all(ok[cond < cond_max / GUARD_LOOSENESS])
 
 
+@pytest.mark.parametrize(
+    ("offset_m", "tilt_deg", "yaw_deg"), [(0.01, 3.0, 10.0), (0.02, 5.0, 60.0), (0.1, 25.0, 180.0)]
+)
+def test_singularity_guard_refuses_at_the_threshold_just_below_the_condition(
+    core: Core, robot: Robot, offset_m: float, tilt_deg: float, yaw_deg: float
+) -> None:
+    """Each pose against the largest integer threshold its condition number reaches (cond_max =
+    floor(cond) <= cond): the guard must refuse it, whichever of its stages would decide (small
+    tilts, as in a climb, are where the coarse first stage decides), and accept it with a
+    threshold comfortably above."""
+    rng = np.random.default_rng(34)
+    n = 3000
+    p_m = np.concatenate(
+        [rng.uniform(-offset_m, offset_m, (n, 2)), rng.uniform(0.3, 0.55, (n, 1))], axis=1
+    )
+    r = random_rotations(rng, n, tilt_deg, yaw_deg)
+    p_um, r_q30, p_h, r_h = held_pose(p_m, r)
+    cond = condition_number(robot, p_h, r_h)
+    sel = np.flatnonzero((cond >= 2.0) & (cond < 500.0))
+    assert sel.size > 500
+    below = np.floor(cond[sel]).astype(int)
+    refused = np.zeros(sel.size, bool)
+    accepted_above = np.zeros(sel.size, bool)
+    saved = core.robot.cond_max
+    try:
+        for c in np.unique(below):
+            idx = np.flatnonzero(below == c)
+            core.robot.cond_max = int(c)
+            refused[idx] = [
+                core.guard(core.pose(p_um[sel[i]], r_q30[sel[i]])) == RC_ERR_SINGULAR for i in idx
+            ]
+            core.robot.cond_max = min(1000, int(2 * c + 2))
+            accepted_above[idx] = [
+                core.guard(core.pose(p_um[sel[i]], r_q30[sel[i]])) == RC_OK for i in idx
+            ]
+    finally:
+        core.robot.cond_max = saved
+    assert np.all(refused), cond[sel][~refused]
+    assert np.all(accepted_above), cond[sel][~accepted_above]
+
+
 def test_evenly_spaced_layout_is_always_singular(core: Core) -> None:
     even = evenly_spaced_robot()
     saved_a, saved_b = core.a_um(), core.b_um()

@@ -162,7 +162,8 @@ int64_t rc_mul64x32_shr(int64_t a, int32_t b, unsigned s)
 
 #define RC_UDEG_TURN 360000000LL
 
-uint32_t rc_udeg_to_bam(int64_t angle_udeg)
+/* Off the control interval (parameters, console, gait planning): built for size. */
+__attribute__((cold)) uint32_t rc_udeg_to_bam(int64_t angle_udeg)
 {
     uint64_t mag = angle_udeg < 0 ? (uint64_t)0 - (uint64_t)angle_udeg : (uint64_t)angle_udeg;
     uint64_t m;

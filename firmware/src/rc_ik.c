@@ -110,7 +110,8 @@ static inline __attribute__((always_inline)) int32_t rc_norm_entry(int64_t v, un
 
 /* s = bound / cond_max^2 rounded up, plus margins for the rounding of M (relative 2^-16 on the
  * bound, RC_GUARD_ABS_MARGIN absolute). */
-static int64_t rc_guard_shift(uint64_t bound_q30, uint64_t cond_max_sq)
+static __attribute__((noinline, cold)) int64_t rc_guard_shift(uint64_t bound_q30,
+                                                             uint64_t cond_max_sq)
 {
     bound_q30 += (bound_q30 >> 16) + 1u;
     uint64_t r;
@@ -242,7 +243,7 @@ static int rc_guard_pd_crout(const rc_sym6_t a, int64_t s)
     return 1;
 }
 
-static bool rc_guard_pd(const rc_sym6_t m, int64_t s)
+static __attribute__((noinline, cold)) bool rc_guard_pd(const rc_sym6_t m, int64_t s)
 {
     int rc = rc_guard_pd_crout(m, s);
     return rc < 0 ? rc_guard_pd_general(m, s) : rc == 1;
@@ -285,6 +286,116 @@ static __attribute__((noinline, cold)) uint64_t rc_guard_tight_bound(const rc_sy
     return (f3 << 4) << (sh2 / 2u);
 }
 
+/* Stage 0 of the guard, coarse and without elimination: a 13-bit Jacobian, its exact Gram matrix
+ * and Gershgorin's discs, with a rigorous bound on the rounding.  Returns true when it proves
+ * cond(J) < cond_max; false decides nothing (the exact stages follow).
+ *
+ * J* = 2^(13 - k) * J' (J' = r_joint J, rows [r_joint u_i, (R b_i) x u_i], cond(J*) = cond(J)),
+ * k = bitlen(r_joint) + 1 >= 13, so r_joint < 2^(k - 1), and the stage gives up unless every
+ * |(R b_i)_c| <= 2^(k - 1) (it holds when the joints lie within the joint radius).  Held:
+ *   u^_i = trunc(2^13 floor(v_i / 2^m) / (L_i >> m)), L_i = len_q8 (|L_i - |v_i|| <= 1/2),
+ *        m = bitlen(L_i) - 16: |u^_ic - 2^13 u_ic| <= 2^13 (1 + (1 + 2^-6)) / 2^15 + 1 < 1.6
+ *        (1/2^15 each for the floors of v and L, < 1 for the truncation; the leg vector's own
+ *        rounding, 2^-9 µm against |v| >= 4 mm, adds < 0.02);
+ *   row i of J^ = [floor(r_joint u^_i / 2^k), floor((R b_i)_um x u^_i / 2^k)].
+ * (The floors by 2^k are exact: the high word of (x 2^(32 - k)) y.)
+ * Entry errors against J*: translation < 1 + 1/2 * 1.6 = 1.8; rotation < 1 + 2 * 1/2 * 1.6 +
+ * 2^(13 - k) |(R b rounding, 1/2 µm a component) x u| < 1 + 1.6 + 1 = 3.6.  So ||J^ - J*||_2
+ * <= ||.||_F < sqrt(18 (1.8^2 + 3.6^2)) < 18 < phi = 24.  Every |J^ entry| < 2^13 (|u^| < 2^13
+ * + 3, |R b| <= sqrt(3) 2^(k - 1)), so M^ = J^T J^ is exact in int32 (|m_ij| < 6 2^26) and positive
+ * semidefinite.  Gershgorin: lambda_min(M^) >= lo = min_i(m_ii - r_i), lambda_max(M^) <= hi =
+ * min(trace, max_i(m_ii + r_i)), r_i = sum_{j != i} |m_ij|.  With S >= sqrt(hi) >=
+ * sigma_max(J^): c^2 lo > (S + phi (1 + c))^2 gives c (sigma_min(J^) - phi) > S + phi >=
+ * sigma_max(J*), i.e. cond(J) < c. */
+#define RC_GUARD_FAST_PHI 24
+static __attribute__((noinline)) bool rc_guard_fast(const rc_robot_t *robot, const rc_legs_t *legs,
+                                                    const int32_t len_q8[RC_LEGS])
+{
+    int32_t rho = robot->joint_radius_um;
+    if (rho <= 0) {
+        return false;
+    }
+    unsigned k = 33u - (unsigned)__builtin_clz((uint32_t)rho); /* bitlen(r_joint) + 1 */
+    if (k < 13u || k > 31u) {
+        return false;
+    }
+    /* floor(x y / 2^k) as the high word of (x 2^(32 - k)) y: exact, one product */
+    unsigned sh = 32u - k;
+    int32_t rho_s = (int32_t)((uint32_t)rho << sh);
+    uint32_t half = (uint32_t)1 << (k - 1u);
+    uint32_t out = 0; /* bit k or above set: some |(R b)_c| > 2^(k - 1) */
+    int32_t jt[6][RC_LEGS];
+    for (int i = 0; i < RC_LEGS; ++i) {
+        int32_t len = len_q8[i];
+        if (len < ((int32_t)1 << 20)) {
+            return false;
+        }
+        unsigned m = 16u - (unsigned)__builtin_clz((uint32_t)len); /* bitlen(len) - 16 */
+        int32_t lh = len >> m;
+        const int32_t *v = legs->v_q8[i];
+        int32_t u0 = (int32_t)((uint32_t)(v[0] >> m) << 13) / lh;
+        int32_t u1 = (int32_t)((uint32_t)(v[1] >> m) << 13) / lh;
+        int32_t u2 = (int32_t)((uint32_t)(v[2] >> m) << 13) / lh;
+        const int32_t *rb = legs->rb_um[i];
+        out |= ((uint32_t)rb[0] + half) | ((uint32_t)rb[1] + half) | ((uint32_t)rb[2] + half);
+        int32_t b0 = (int32_t)((uint32_t)rb[0] << sh);
+        int32_t b1 = (int32_t)((uint32_t)rb[1] << sh);
+        int32_t b2 = (int32_t)((uint32_t)rb[2] << sh);
+        jt[0][i] = (int32_t)(((int64_t)rho_s * u0) >> 32);
+        jt[1][i] = (int32_t)(((int64_t)rho_s * u1) >> 32);
+        jt[2][i] = (int32_t)(((int64_t)rho_s * u2) >> 32);
+        jt[3][i] = (int32_t)(((int64_t)b1 * u2 + (int64_t)b2 * -u1) >> 32);
+        jt[4][i] = (int32_t)(((int64_t)b2 * u0 + (int64_t)b0 * -u2) >> 32);
+        jt[5][i] = (int32_t)(((int64_t)b0 * u1 + (int64_t)b1 * -u0) >> 32);
+    }
+    if ((out >> k) != 0u) {
+        return false;
+    }
+    /* M^ entry by entry, only what the discs need: the diagonal and the sums r_i (r_a gets
+     * |m_ab| from its own row, b < a, and from the rows after it). */
+    uint32_t d[6];
+    uint32_t r[6];
+    for (int a = 0; a < 6; ++a) {
+        const int32_t *ja = jt[a];
+        uint32_t ra = 0;
+        for (int b = 0; b < a; ++b) {
+            const int32_t *jb = jt[b];
+            int32_t x = ja[0] * jb[0] + ja[1] * jb[1] + ja[2] * jb[2] + ja[3] * jb[3] +
+                        ja[4] * jb[4] + ja[5] * jb[5];
+            uint32_t ax = x < 0 ? 0u - (uint32_t)x : (uint32_t)x;
+            ra += ax;
+            r[b] += ax;
+        }
+        r[a] = ra;
+        d[a] = (uint32_t)(ja[0] * ja[0] + ja[1] * ja[1] + ja[2] * ja[2] + ja[3] * ja[3] +
+                          ja[4] * ja[4] + ja[5] * ja[5]);
+    }
+    /* |d - r_i| < 2^31: int32; d + r_i, the trace < 2^32 */
+    int32_t lo = INT32_MAX;
+    uint32_t hi = 0;
+    uint32_t tr = 0;
+    for (int i = 0; i < 6; ++i) {
+        int32_t l = (int32_t)(d[i] - r[i]);
+        tr += d[i];
+        lo = l < lo ? l : lo;
+        hi = d[i] + r[i] > hi ? d[i] + r[i] : hi;
+    }
+    if (lo <= 0) {
+        return false;
+    }
+    hi = hi < tr ? hi : tr; /* >= 1: lo > 0 */
+    /* S >= sqrt(hi) without a root: from y >= sqrt(hi), (y + ceil(hi / y)) / 2 rounded up is
+     * again >= sqrt(hi) (y + hi / y >= 2 sqrt(hi)) and closer; y0 = 2^ceil(bitlen / 2) is within
+     * a factor 2 above, two steps within 2.5 % (plus the roundings up). */
+    unsigned hb = 32u - (unsigned)__builtin_clz(hi);
+    uint32_t y = (uint32_t)1 << ((hb + 1u) / 2u);
+    y = (y + (hi + y - 1u) / y + 1u) / 2u;
+    y = (y + (hi + y - 1u) / y + 1u) / 2u;
+    uint64_t sq = (uint64_t)y + (uint64_t)RC_GUARD_FAST_PHI * (1u + (uint64_t)robot->cond_max);
+    uint64_t c2 = (uint64_t)robot->cond_max * (uint64_t)robot->cond_max;
+    return (uint64_t)lo * c2 > sq * sq;
+}
+
 /* x . y of two 6-vectors, exact in int64 (6 products, one multiply-accumulate each). */
 static inline int64_t rc_dot6(const int32_t x[6], const int32_t y[6])
 {
@@ -294,7 +405,7 @@ static inline int64_t rc_dot6(const int32_t x[6], const int32_t y[6])
 
 /* M = J'^T J' normalised to Q30 (below).  Out of line so that J' is off the stack before the
  * positive-definiteness tests run. */
-static __attribute__((noinline)) void rc_guard_matrix(const rc_robot_t *robot,
+static __attribute__((noinline, cold)) void rc_guard_matrix(const rc_robot_t *robot,
                                                       const rc_legs_t *legs,
                                                       const int32_t len_q8[RC_LEGS], rc_sym6_t m)
 {
@@ -343,10 +454,15 @@ static __attribute__((noinline)) void rc_guard_matrix(const rc_robot_t *robot,
 static int rc_guard_from_legs(const rc_robot_t *robot, const rc_legs_t *legs,
                               const int32_t len_q8[RC_LEGS])
 {
+    /* Stage 0, coarse (see rc_guard_fast): decides the usual pose; the exact stages below, built
+     * for size (cold), run for the poses it cannot decide. */
+    if (rc_guard_fast(robot, legs, len_q8)) {
+        return RC_OK;
+    }
     rc_sym6_t m;
     rc_guard_matrix(robot, legs, len_q8, m);
-    /* Stage 1, cheap: lambda_max <= trace(M).  Certifies the common, well-conditioned pose. */
     uint64_t t2 = (uint64_t)robot->cond_max * (uint64_t)robot->cond_max;
+    /* Stage 1: lambda_max <= trace(M). */
     uint64_t trace_q30 = 0;
     for (int i = 0; i < 6; ++i) {
         trace_q30 += (uint64_t)m[rc_row[i] + i];

@@ -16,10 +16,14 @@
  * s = bound / cond_max^2 (rounded up, plus rounding margins), and proves M - s I positive definite
  * by symmetric elimination (every pivot > eps).  Success certifies lambda_min > lambda_max /
  * cond_max^2, i.e. cond(J) < cond_max, so the verdict is conservative against the float64
- * reference.  Two bounds are tried in turn: trace(M) (cheap, certifies well-conditioned poses),
- * then ||M^4||_F^(1/4) (tight).  A pose is refused only when the tight bound fails, so the guard
- * may refuse poses whose true condition number lies within a factor 6^(1/16) ~ 1.12 below the
- * threshold (the looseness of the M^4 bound), and never accepts one above it.
+ * reference.  Two bounds are tried in turn: trace(M) (cheap), then ||M^4||_F^(1/4) (tight).
+ * Before them, a coarse stage decides the usual, well-conditioned pose without M or any
+ * elimination: J to 13 bits (one hardware division per leg component), its Gram matrix exact in
+ * int32, Gershgorin's discs for lambda_min and lambda_max, and a rigorous bound phi on the
+ * 13-bit rounding (c (sigma_min - phi) > sigma_max + phi); it only ever accepts, and poses it
+ * cannot decide go to the exact stages.  A pose is refused only when the tight bound fails, so
+ * the guard may refuse poses whose true condition number lies within a factor 6^(1/16) ~ 1.12
+ * below the threshold (the looseness of the M^4 bound), and never accepts one above it.
  */
 #ifndef RC_IK_H
 #define RC_IK_H

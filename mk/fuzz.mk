@@ -87,12 +87,12 @@ fuzz: fuzz-cc-check $(FUZZ_BINS)
 	done; exit $$fail
 
 # every input of the committed corpus, then a few seconds of new inputs (a fresh working corpus,
-# so the pass does not depend on earlier runs)
+# so the pass does not depend on earlier runs; a fixed seed, so it is repeatable)
 fuzz-short: fuzz-cc-check $(FUZZ_BINS)
 	@fail=0; \
 	for h in $(FUZZ_HARNESSES); do \
 	  rm -rf $(FUZZ_DIR)/short/$$h; mkdir -p $(FUZZ_DIR)/short/$$h $(FUZZ_DIR)/artifacts/$$h; \
-	  if $(FUZZ_DIR)/fuzz_$$h -max_total_time=$(FUZZ_SHORT_TIME) $(FUZZ_OPTS) \
+	  if $(FUZZ_DIR)/fuzz_$$h -seed=1 -max_total_time=$(FUZZ_SHORT_TIME) $(FUZZ_OPTS) \
 	       $(call fuzz_dict,$$h) -artifact_prefix=$(FUZZ_DIR)/artifacts/$$h/ \
 	       $(FUZZ_DIR)/short/$$h $(FUZZ_SRC)/corpus/$$h > $(FUZZ_DIR)/short/$$h.log 2>&1; then \
 	    echo "fuzz $$h: ok, $$(ls $(FUZZ_SRC)/corpus/$$h | wc -l) corpus inputs," \

@@ -461,8 +461,9 @@ def test_param_table_mirrors_firmware() -> None:
     src = ROOT / "firmware" / "src" / "rc_params.c"
     if not src.exists():
         pytest.skip("firmware parameter table not present")
-    table = dict(re.findall(r'\{\s*"(\w+)",\s*(\d+)\s*,', src.read_text()))
-    assert {k: int(v) for k, v in table.items()} == PARAM_IDS
+    # the table's entries in order; a parameter's CAN id is its index + 1 (rc_param_id)
+    names = re.findall(r'\[RC_P_\w+\]\s*=\s*\{\s*"(\w+)",', src.read_text())
+    assert {name: k + 1 for k, name in enumerate(names)} == PARAM_IDS
 
 
 # ---------------------------------------------------------------------- CLI and monitor

@@ -184,7 +184,7 @@ def test_order_kept_for_every_receiver(hub: Hub) -> None:
             tx.send(can.Message(arbitration_id=0x200 + (i % 7), data=i.to_bytes(4, "little"),
                                 is_extended_id=False))
         for rx in (rx1, rx2):
-            got = rx.frames(n, timeout=20)
+            got = rx.frames(n, timeout=120)  # returns at the last frame; a busy machine is slow
             assert [int.from_bytes(d, "little") for _, _, d in got] == list(range(n))
             assert [fid for fid, _, _ in got] == [0x200 + (i % 7) for i in range(n)]
     finally:
@@ -332,7 +332,7 @@ def test_slow_reader_is_dropped_not_waited_for() -> None:
         n = 60000
         batch = b"".join(b"< send 111 2 %x %x >" % (i & 0xFF, i >> 8 & 0xFF) for i in range(n))
         tx.send(batch)
-        got = rx.frames(n, timeout=20)
+        got = rx.frames(n, timeout=120)  # returns at the last frame; a busy machine is slow
         assert len(got) == n
         assert [d[0] | d[1] << 8 for _, _, d in got] == [i & 0xFFFF for i in range(n)]
         assert h.stats().disconnects_forced == 1

@@ -461,7 +461,7 @@ static void fz_after_param(const uint8_t *data, uint8_t len, uint32_t drej)
         FZ_CHECK(fz_unchanged(FZ_N_COUNTERS), "a failed parameter request changed the node");
     }
     bool counted = st == RC_PST_UNKNOWN_ID || st == RC_PST_OUT_OF_RANGE || st == RC_PST_BAD_OP ||
-                   st == RC_PST_REFUSED_MOVING;
+                   st == RC_PST_REFUSED_MOVING || st == RC_PST_REFUSED_UNCLAMPED;
     FZ_CHECK(drej == (counted ? 1u : 0u), "status %u, rejected %u", (unsigned)st, (unsigned)drej);
     if (req.op == 1u && st == RC_PST_OK) {
         int index = rc_param_find_id(req.param_id);
@@ -625,8 +625,9 @@ static void op_param(fz_in_t *in, uint8_t sel)
     m.op = (uint8_t)(((sel >> 2) & 3u) == 3u ? fz_u8(in) & 15u : (sel >> 2) & 3u);
     m.seq = fz_u8(in);
     uint8_t p = fz_u8(in);
-    const rc_param_def_t *d = rc_param_def(p % (RC_PARAM_COUNT + 2u));
-    m.param_id = m.op == 2u ? p : d != NULL ? d->id : (uint16_t)(p * 37u);
+    int pi = (int)(p % (RC_PARAM_COUNT + 2u));
+    const rc_param_def_t *d = rc_param_def(pi);
+    m.param_id = m.op == 2u ? p : d != NULL ? rc_param_id(pi) : (uint16_t)(p * 37u);
     int32_t v = (int32_t)fz_u32(in);
     if (d != NULL && (sel & 16u) == 0u) { /* mostly a value inside the declared range */
         int64_t span = (int64_t)d->max - d->min + 1;

@@ -286,7 +286,7 @@ static void rc_param_line(rc_text_t *reply, const rc_param_def_t *d, int32_t v)
     rc_text_str(reply, "=");
     rc_text_int(reply, v);
     rc_text_str(reply, " id=");
-    rc_text_int(reply, d->id);
+    rc_text_int(reply, rc_param_id((int)(d - rc_param_def(0))));
     rc_text_str(reply, " min=");
     rc_text_int(reply, d->min);
     rc_text_str(reply, " max=");

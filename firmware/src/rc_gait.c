@@ -206,8 +206,8 @@ static int rc_gait_candidate_axis(const rc_gait_t *g, const rc_pose_t *phase, in
         /* on a nearly straight structure the ring moves half way to the measured centre (a
          * measurement's noise is halved in the position, a real offset is gone after a few
          * intervals); in a bend all the way (the offset there is mostly the bend's lag) */
-        virt.p_um[c] = (int32_t)(phase->p_um[c] + off[c] / (g->kappa_urad_mm > RC_GAIT_KAPPA_BEND
-                                                                 ? 1 : 2));
+        int64_t shift = g->kappa_urad_mm > RC_GAIT_KAPPA_BEND ? off[c] : off[c] / 2;
+        virt.p_um[c] = (int32_t)(phase->p_um[c] + shift);
         u[c] = c1;
     }
     u[0] -= g->fix_dx_um;

@@ -456,7 +456,7 @@ static void rc_node_rx_param(rc_node_t *node, uint32_t can_id, const uint8_t *da
             st = RC_PST_UNKNOWN_ID;
         } else {
             st = rc_node_param_get(node, (int)req.param_id, &value);
-            pid = def->id;
+            pid = rc_param_id((int)req.param_id);
         }
     } else {
         st = RC_PST_BAD_OP;

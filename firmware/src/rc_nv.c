@@ -74,7 +74,7 @@ int rc_nv_encode(uint32_t seq, const rc_params_t *p, uint8_t *buf, uint32_t cap)
     rc_nv_put32(buf + 8, seq);
     uint8_t *e = buf + RC_NV_HEADER_LEN;
     for (int i = 0; i < (int)RC_PARAM_COUNT; ++i, e += RC_NV_ENTRY_LEN) {
-        rc_nv_put16(e, rc_param_def(i)->id);
+        rc_nv_put16(e, rc_param_id(i));
         rc_nv_put32(e + 2, (uint32_t)p->v[i]);
     }
     uint32_t body = RC_NV_HEADER_LEN + RC_NV_ENTRY_LEN * n;

@@ -34,7 +34,6 @@ typedef enum {
 
 typedef struct {
     const char *name;
-    uint16_t id; /* CAN ParamRequest id */
     int32_t min;
     int32_t max;
     int32_t def;
@@ -50,6 +49,12 @@ enum {
 };
 
 const rc_param_def_t *rc_param_def(int index);
+
+/* A parameter's CAN ParamRequest id: its index + 1 (the table's order is the id order). */
+static inline uint16_t rc_param_id(int index)
+{
+    return (uint16_t)(index + 1);
+}
 int rc_param_find_name(const char *name); /* index or RC_PARAM_ERR_UNKNOWN */
 int rc_param_find_id(uint16_t id);        /* index or RC_PARAM_ERR_UNKNOWN */
 

@@ -113,12 +113,12 @@ static void rc_ring_rx_ultrasonic(rc_node_t *node, uint32_t id, const uint8_t *d
     /* A stuck sensor: its reading stays the same, to the µm, while the others' keep changing
      * (they fire in turn; noise or motion changes every reading).  After RC_RING_STUCK_FRAMES
      * such frames it counts as silent until its reading changes again. */
-    uint8_t changed = 0;
-    for (int k = 0; k < RC_SENSORS; ++k) {
-        changed |= (uint8_t)((us[k] != io->us_um[k] ? 1u : 0u) << k);
+    unsigned changed = 0;
+    for (unsigned k = 0; k < RC_SENSORS; ++k) {
+        changed |= (us[k] != io->us_um[k] ? 1u : 0u) << k;
     }
     io->us_stuck = 0;
-    for (int k = 0; k < RC_SENSORS; ++k) {
+    for (unsigned k = 0; k < RC_SENSORS; ++k) {
         if ((changed >> k) & 1u) {
             io->us_same[k] = 0;
         } else if (changed != 0u && io->us_same[k] < UINT8_MAX) {

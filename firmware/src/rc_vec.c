@@ -85,8 +85,9 @@ static q30_t rc_mul_q30(q30_t a, q30_t b)
     return (q30_t)rc_shr_round((int64_t)a * b, 30u);
 }
 
-void rc_mat3_from_euler_zyx(uint32_t roll_bam, uint32_t pitch_bam, uint32_t yaw_bam,
-                            rc_mat3_q30_t *out)
+/* Typed poses and the start pose only, never the control interval: built for size (cold). */
+__attribute__((cold)) void rc_mat3_from_euler_zyx(uint32_t roll_bam, uint32_t pitch_bam,
+                                                 uint32_t yaw_bam, rc_mat3_q30_t *out)
 {
     q30_t sr, cr, sp, cp, sy, cy;
     rc_sincos(roll_bam, &sr, &cr);

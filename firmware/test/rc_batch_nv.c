@@ -130,7 +130,7 @@ int rc_batch_nv_table(int32_t *ids, int32_t *def, int32_t *min, int32_t *max)
 {
     for (int i = 0; i < (int)RC_PARAM_COUNT; ++i) {
         const rc_param_def_t *d = rc_param_def(i);
-        ids[i] = d->id;
+        ids[i] = rc_param_id(i);
         def[i] = d->def;
         min[i] = d->min;
         max[i] = d->max;

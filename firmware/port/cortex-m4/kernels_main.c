@@ -492,32 +492,6 @@ static bool rc_write_header(uint32_t kind, uint32_t status, uint32_t n_items, ui
     return rc_write_words(h, 4u);
 }
 
-/* Split the command line "prog IN OUT" in place; missing arguments keep the defaults. */
-static void rc_parse_args(char *cmd, const char **in, const char **out)
-{
-    char *argv[3] = {NULL, NULL, NULL};
-    int argc = 0;
-    char *p = cmd;
-    while (*p != '\0' && argc < 3) {
-        while (*p == ' ') {
-            *p++ = '\0';
-        }
-        if (*p == '\0') {
-            break;
-        }
-        argv[argc++] = p;
-        while (*p != '\0' && *p != ' ') {
-            ++p;
-        }
-    }
-    if (argc >= 2) {
-        *in = argv[1];
-    }
-    if (argc >= 3) {
-        *out = argv[2];
-    }
-}
-
 static int rc_run_record(uint32_t kind, uint32_t flags, uint32_t n_items, uint32_t item_words)
 {
     if (kind == RC_KV_ROBOT) {
@@ -575,7 +549,7 @@ int main(void)
     const char *in_path = "kv_in.bin";
     const char *out_path = "kv_out.bin";
     if (rc_sh_get_cmdline(cmd, (uint32_t)sizeof cmd) == 0) {
-        rc_parse_args(cmd, &in_path, &out_path);
+        rc_cm4_parse_args(cmd, &in_path, &out_path);
     }
     rc_robot_default(&rc_robot);
     rc_cm4_clock_init();

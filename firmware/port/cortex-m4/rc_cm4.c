@@ -179,3 +179,29 @@ uint32_t rc_cm4_clock_errors(void)
 {
     return rc_clock_error_count;
 }
+
+/* Split the command line "prog IN OUT" in place; missing arguments keep the defaults. */
+void rc_cm4_parse_args(char *cmd, const char **in, const char **out)
+{
+    char *argv[3] = {NULL, NULL, NULL};
+    int argc = 0;
+    char *p = cmd;
+    while (*p != '\0' && argc < 3) {
+        while (*p == ' ') {
+            *p++ = '\0';
+        }
+        if (*p == '\0') {
+            break;
+        }
+        argv[argc++] = p;
+        while (*p != '\0' && *p != ' ') {
+            ++p;
+        }
+    }
+    if (argc >= 2) {
+        *in = argv[1];
+    }
+    if (argc >= 3) {
+        *out = argv[2];
+    }
+}

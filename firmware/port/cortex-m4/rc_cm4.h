@@ -15,6 +15,10 @@ _Noreturn void rc_cm4_fault(const uint32_t *frame, uint32_t ipsr);
 /* ---- console (semihosting stdout) */
 void rc_cm4_puts(const char *s);
 
+/* Split a semihosting command line "prog IN OUT" in place; missing arguments keep the values
+ * *in and *out had. */
+void rc_cm4_parse_args(char *cmd, const char **in, const char **out);
+
 /* ---- stack: size of the region and its high-water mark (bytes below __stack_top whose paint
  * was overwritten since reset).  A frame that reserves stack but never writes its lowest words is
  * not seen: the mark is what was written, not what was reserved. */

@@ -102,32 +102,6 @@ static const uint32_t *rc_next_record(bool *io_error)
     return &rc_in[4u * rc_in_pos++];
 }
 
-/* Split the command line "prog IN OUT" in place; missing arguments keep the defaults. */
-static void rc_parse_args(char *cmd, const char **in, const char **out)
-{
-    char *argv[3] = {NULL, NULL, NULL};
-    int argc = 0;
-    char *p = cmd;
-    while (*p != '\0' && argc < 3) {
-        while (*p == ' ') {
-            *p++ = '\0';
-        }
-        if (*p == '\0') {
-            break;
-        }
-        argv[argc++] = p;
-        while (*p != '\0' && *p != ' ') {
-            ++p;
-        }
-    }
-    if (argc >= 2) {
-        *in = argv[1];
-    }
-    if (argc >= 3) {
-        *out = argv[2];
-    }
-}
-
 /* ---------------------------------------------------------------- the node and its HAL */
 
 static rc_node_t rc_node;
@@ -290,7 +264,7 @@ int main(void)
     const char *in_path = "replay_in.bin";
     const char *out_path = "replay_out.bin";
     if (rc_sh_get_cmdline(cmd, (uint32_t)sizeof cmd) == 0) {
-        rc_parse_args(cmd, &in_path, &out_path);
+        rc_cm4_parse_args(cmd, &in_path, &out_path);
     }
     rc_cm4_clock_init();
     uint32_t offset = rc_cm4_clock_calibrate();

@@ -29,10 +29,16 @@ touch it.
 from __future__ import annotations
 
 import dataclasses
+import math
 import random
 from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike
 
 from hil.plant.params import param
+from hil.plant.structures import Structure
 
 FAULT_KINDS: dict[str, str] = {
     "sensor_no_echo": "one sensor returns no echo (a short window)",
@@ -49,6 +55,7 @@ FAULT_KINDS: dict[str, str] = {
     "host_silent": "the host sends nothing more",
     "leg_stall": "a leg actuator stops where it is, short of its setpoint",
     "clamp_no_reach": "a ring's clamp pads do not reach the surface",
+    "bump": "a bump on one side of the structure, magnitude_mm high, at_height_mm above the start",
 }
 
 SIM_RANGE = range(0x700, 0x7F0)
@@ -70,6 +77,11 @@ class Fault:
     magnitude_mm: float = param(50.0, lo=-1000.0, hi=1000.0, unit="mm",
                                 doc="size of a spike")
     delay_ms: float = param(100.0, lo=0.0, hi=5000.0, unit="ms", doc="frame delay")
+    at_height_mm: float = param(100.0, lo=0.0, hi=100_000.0, unit="mm",
+                                doc="bump: its centre, along the structure above ring A's start")
+    length_mm: float = param(60.0, lo=5.0, hi=2000.0, unit="mm", doc="bump: its length")
+    azimuth_deg: float = param(90.0, lo=-360.0, hi=360.0, unit="deg",
+                               doc="bump: the side it is on, around the centre line")
 
     def active(self, t: float) -> bool:
         return t >= self.at_s and (self.duration_s == 0.0 or t < self.at_s + self.duration_s)
@@ -97,6 +109,9 @@ class FaultInjector:
         self._started: set[int] = set()
         self._node_down: dict[int, bool] = {}
         self._delayed: dict[int, list[tuple[float, int, bytes]]] = {}
+        for f in self.faults:  # a bump is part of the structure from the start
+            if f.kind == "bump":
+                self.log.append(Injected(0.0, f.kind, self._describe(f)))
 
     # ------------------------------------------------------------------ bookkeeping
     def _active(self, t: float, *kinds: str) -> list[tuple[int, Fault]]:
@@ -123,6 +138,9 @@ class FaultInjector:
             return f"leg {f.leg}"
         if f.kind == "clamp_no_reach":
             return f"ring {f.ring}"
+        if f.kind == "bump":
+            return (f"{f.magnitude_mm:g} mm high, {f.length_mm:g} mm long, "
+                    f"{f.at_height_mm:g} mm up, at {f.azimuth_deg:g} deg")
         return ""
 
     @property
@@ -235,3 +253,55 @@ class FaultInjector:
 
     def host_silent(self, t: float) -> bool:
         return bool(self._active(t, "host_silent"))
+
+
+@dataclass(frozen=True)
+class BumpedStructure(Structure):
+    """A structure with bumps (``bump`` faults): each a raised cosine along the centre line
+    (``length_mm`` long, centred ``at_height_mm`` above ``s_start_m``) times cos⁴ of the angle
+    from its side, ``magnitude_mm`` towards the centre line.  It is part of the surface, so the
+    sensors, the pads and the ring clearance all meet it (the Python plant: the compiled geometry
+    knows no bumps)."""
+
+    kind: ClassVar[str] = "bumped"
+    base: Structure | None = None
+    bumps: tuple[Fault, ...] = ()
+    s_start_m: float = 0.0
+
+    @property
+    def length(self) -> float:
+        assert self.base is not None
+        return self.base.length
+
+    def _eval(self, s: Any) -> Any:
+        assert self.base is not None
+        return self.base._eval(s)
+
+    def roughness(self, s: ArrayLike, phi: ArrayLike) -> Any:
+        assert self.base is not None
+        out = np.asarray(self.base.roughness(s, phi), dtype=np.float64)
+        s_arr = np.asarray(s, dtype=np.float64)
+        phi_arr = np.asarray(phi, dtype=np.float64)
+        for b in self.bumps:
+            half = b.length_mm * 5e-4
+            x = (s_arr - (self.s_start_m + b.at_height_mm * 1e-3)) / half
+            along = np.where(np.abs(x) < 1.0, 0.5 * (1.0 + np.cos(np.pi * x)), 0.0)
+            side = np.maximum(np.cos(phi_arr - math.radians(b.azimuth_deg)), 0.0) ** 4
+            out = out - b.magnitude_mm * 1e-3 * along * side
+        return out
+
+    @property
+    def roughness_amplitude(self) -> float:
+        assert self.base is not None
+        return self.base.roughness_amplitude + sum(abs(b.magnitude_mm) * 1e-3
+                                                   for b in self.bumps)
+
+    def describe(self) -> str:
+        assert self.base is not None
+        return f"{self.base.describe()} with {len(self.bumps)} bump(s)"
+
+    def __getattr__(self, name: str) -> Any:  # the base kind's own parameters
+        if name in ("base", "bumps", "s_start_m") or name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(self.base, name)
+

@@ -24,9 +24,10 @@ from typing import Any
 
 import numpy as np
 
-from hil.faults import FaultInjector
+from hil.faults import BumpedStructure, FaultInjector
 from hil.oracle_worker import OracleWorker
 from hil.oracles import Oracles
+from hil.plant import Plant
 from hil.plant_bus import PlantBus
 from hil.reference.ik import neutral_height_range
 from hil.robot import DEFAULT_ROBOT
@@ -167,7 +168,12 @@ class Simulation:
              t_wall0: float) -> SimResult:
         sc = self.sc
         db = database()
-        plant = sc.build_plant()
+        bumps = tuple(f for f in sc.faults if f.kind == "bump")
+        if bumps:  # a bumped surface: the Python plant (the compiled geometry knows no bumps)
+            plant = Plant(BumpedStructure(base=sc.structure, bumps=bumps, s_start_m=sc.start.s_m),
+                          dataclasses.replace(sc.plant_config(), native=False), sc.seed)
+        else:
+            plant = sc.build_plant()
         injector = FaultInjector(sc.faults, sc.seed, protected_ids=e2e_protected_ids(db)) \
             if sc.faults else None
         self.injector = injector

@@ -56,12 +56,19 @@ def random_fault(rng: random.Random, t_max_s: float) -> Fault:
         "host_silent": 0.0,
         "leg_stall": rng.uniform(2.0, 10.0),
         "clamp_no_reach": rng.uniform(2.0, 12.0),
+        "bump": 0.0,
     }[kind]
+    # a bump the ring can pass (a larger one is a structure the scenario check refuses)
+    size = rng.uniform(2.0, 20.0) if kind == "bump" else rng.choice((-1, 1)) * rng.uniform(10.0,
+                                                                                          80.0)
     return Fault(kind=kind, at_s=at, duration_s=round(dur, 2), ring=rng.choice("AB"),
                  sensor=rng.randint(1, 3), leg=rng.randint(1, 6), node=rng.randint(1, 2),
                  rate=round(rng.uniform(0.05, 0.3), 3),
-                 magnitude_mm=round(rng.choice((-1, 1)) * rng.uniform(10.0, 80.0), 1),
-                 delay_ms=round(rng.uniform(10.0, 400.0), 0))
+                 magnitude_mm=round(size, 1),
+                 delay_ms=round(rng.uniform(10.0, 400.0), 0),
+                 at_height_mm=round(rng.uniform(50.0, 300.0), 0),
+                 length_mm=round(rng.uniform(20.0, 200.0), 0),
+                 azimuth_deg=round(rng.uniform(0.0, 360.0), 0))
 
 
 def random_scenario(rng: random.Random, k: int) -> Scenario:

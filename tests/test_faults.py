@@ -38,6 +38,7 @@ CASES: dict[str, tuple[dict, str | None, float, bool]] = {
     "host_silent": ({"at_s": 3.0}, None, 0.0, True),
     "leg_stall": ({"at_s": 4.0, "duration_s": 6.0, "leg": 2}, "6", 5.0, True),
     "clamp_no_reach": ({"at_s": 2.0, "duration_s": 12.0, "ring": "B"}, "4", 10.0, True),
+    "bump": ({"at_height_mm": 120.0, "magnitude_mm": 20.0, "length_mm": 80.0}, None, 0.0, True),
 }
 
 
@@ -77,6 +78,9 @@ def test_fault_is_detected_handled_safely_and_recovered(
     else:
         assert r["final_state"] == "FAULT"
         assert r["final_clamps_open"] == [0.0, 0.0]  # stopped safely: both rings clamped
+    if kind == "bump":
+        # the rings pass it: 88 mm of least ring-surface gap on this tube without it, 68 with it
+        assert r["min_gap_mm"] < 75.0, r["min_gap_mm"]
     if kind == "host_silent":
         assert r["returned_home_error_mm"] > 100.0  # the home command never went out
 

@@ -38,7 +38,8 @@ from host.params import PARAM_IDS
 from host.seriallink import SerialLink
 from host.telemetry import CommandAck, FaultReport, Heartbeat, ParamReply, split_name
 from protocol.db import database, e2e_table
-from protocol.e2e import E2ESender
+from protocol.e2e import E2ESender, Verdict
+from protocol.e2e import check as e2e_check
 from protocol.enums import NodeState
 
 log = logging.getLogger(__name__)
@@ -182,7 +183,9 @@ class Simulation:
         oracle_worker = self._oracle_worker
         oracles = oracle_worker.oracles
         decoder = FastTelemetryDecoder(db)
-        state: dict[str, Any] = {"node1": NodeState.BOOT, "faults": [], "param_errors": []}
+        state: dict[str, Any] = {"node1": NodeState.BOOT, "faults": [], "param_errors": [],
+                                 "rejected_frames": 0}
+        protected = e2e_protected_ids(db)
         # only these produce objects the oracles or the run's state look at; the others are
         # length-checked as the decoder would
         used = {"Heartbeat_N1", "FaultReport", "ParamReply", "Centring", "IkPose", "IkLegs",
@@ -213,7 +216,15 @@ class Simulation:
                     raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
                 oracle_worker.add(fid, data, t)
                 return
-            for obj in decoder.decode(fid, data, t):
+            if fid in protected and e2e_check((fid, data), db) is not Verdict.OK:
+                state["rejected_frames"] += 1  # a corrupted safety frame: the CRC catches it
+                return
+            try:
+                objs = decoder.decode(fid, data, t)
+            except ValueError:  # a value outside the DBC's choices: rejected, counted
+                state["rejected_frames"] += 1
+                return
+            for obj in objs:
                 if isinstance(obj, Heartbeat) and obj.node == 1:
                     state["node1"] = obj.state
                 elif isinstance(obj, FaultReport):
@@ -487,6 +498,7 @@ class Simulation:
                 {"t_s": round(i.t_s, 3), "kind": i.kind, "detail": i.detail}
                 for i in self.injector.log],
             "command_retries": self.command_retries,
+            "rejected_node_frames": state["rejected_frames"],
             "resumes": self.resumes,
         }
         return SimResult(report, records)

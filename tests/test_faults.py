@@ -95,3 +95,22 @@ def test_a_short_soak_is_safe(ringfw: Path, monkeypatch: pytest.MonkeyPatch) -> 
     assert totals["runs"] == 6 and totals["faults_injected"] >= 6
     assert totals["falls"] == totals["collisions"] == totals["invariant_violations"] == 0, rows
     assert totals["unrecovered"] == 0, [r for r in rows if r["outcome"] == "unrecovered"]
+
+
+def test_a_corrupted_ack_is_rejected_by_the_host_not_a_crash(
+    ringfw: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Soak run 320 (seed 1) once crashed the host: a corrupted CommandAck decoded to a command
+    number the DBC does not have.  The host E2E-checks safety frames before decoding them."""
+    import random
+
+    from hil.soak import classify, random_scenario
+
+    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
+    rng = random.Random(1)
+    for k in range(321):
+        sc = random_scenario(rng, k)
+    r = Simulation(sc, None, progress=False, auto_resume=True).run().report
+    assert r["rejected_node_frames"] >= 1
+    assert classify(r, sc.target_height_mm) != "unrecovered"
+    assert r["falls"] == r["collisions"] == 0 and r["invariant_violations"] == []

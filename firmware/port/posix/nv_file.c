@@ -1,5 +1,6 @@
 /* Non-volatile parameter storage for the POSIX port (see nv_file.h). */
 #include "nv_file.h"
+#include "params_file.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -95,19 +96,7 @@ static int nv_file_create(const char *path, char *err, unsigned errlen)
         unlink(tmp);
         return -1;
     }
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash != NULL) {
-        *slash = '\0';
-    } else {
-        strcpy(dir, ".");
-    }
-    int dfd = open(dir[0] != '\0' ? dir : "/", O_RDONLY);
-    if (dfd >= 0) {
-        (void)fsync(dfd); /* make the rename durable */
-        close(dfd);
-    }
+    params_file_sync_dir(path); /* make the rename durable */
     return 0;
 }
 

@@ -115,7 +115,12 @@ int params_file_store(const char *path, const rc_params_t *params)
         unlink(tmp);
         return -1;
     }
-    /* make the rename itself durable */
+    params_file_sync_dir(path);
+    return 0;
+}
+
+void params_file_sync_dir(const char *path)
+{
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", path);
     char *slash = strrchr(dir, '/');
@@ -124,10 +129,9 @@ int params_file_store(const char *path, const rc_params_t *params)
     } else {
         strcpy(dir, ".");
     }
-    int dfd = open(dir, O_RDONLY);
+    int dfd = open(dir[0] != '\0' ? dir : "/", O_RDONLY);
     if (dfd >= 0) {
         (void)fsync(dfd);
         close(dfd);
     }
-    return 0;
 }

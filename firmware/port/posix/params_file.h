@@ -13,4 +13,7 @@ int params_file_load(const char *path, rc_params_t *params, char *err, unsigned 
 
 int params_file_store(const char *path, const rc_params_t *params);
 
+/* fsync the directory holding path, so a rename into it survives a power cut. */
+void params_file_sync_dir(const char *path);
+
 #endif

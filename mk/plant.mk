@@ -10,6 +10,6 @@ PLANT_FLAGS := -std=c11 -Wall -Wextra -Werror -Wconversion -Wshadow -Wstrict-pro
 plant-native: $(PLANT_LIB)
 firmware-host: $(PLANT_LIB)
 
-$(PLANT_LIB): $(PLANT_SRC) mk/plant.mk
+$(PLANT_LIB): $(PLANT_SRC) $(wildcard hil/plant/native/*.h) mk/plant.mk
 	@mkdir -p $(@D)
 	$(CC) $(PLANT_FLAGS) -shared $(PLANT_SRC) -o $@ -lm

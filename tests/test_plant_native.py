@@ -145,6 +145,55 @@ def test_a_native_plant_steps_as_the_python_plant(scenario: str, nat: native.Nat
     assert plants[0].fk_iterations == plants[1].fk_iterations
 
 
+def _outputs_key(o: object) -> tuple:
+    return tuple(getattr(o, f) for f in (
+        "tick", "t_us", "leg_pos_10um", "leg_end_stop", "leg_drive_fault", "pad_contact",
+        "closed_switch", "open_switch", "us_um", "us_echo", "us_time_us", "us_updated",
+        "events", "fallen"))
+
+
+@pytest.mark.parametrize("scenario", ["palm_trunk", "helix", "bend_30deg", "tilted_tube"])
+def test_the_compiled_step_is_the_kernel_by_kernel_step_bit_for_bit(
+        scenario: str, nat: native.Native) -> None:
+    """The whole step in one C call (plantstep.c) against the same plant stepped in Python on
+    the same kernels: every output, event and truth value identical, through a climb with
+    re-anchoring, a blocked pad (a fault) and a ring put elsewhere by hand."""
+    sc = load_scenario(scenario)
+    plants = [Plant(sc.structure, dataclasses.replace(sc.plant_config(), native_step=flag),
+                    seed=5) for flag in (False, True)]
+    assert plants[0]._fast is None and plants[1]._fast is not None
+    outs = []
+    for k, pl in enumerate(plants):
+        rng = np.random.default_rng(4)
+        o = _climb(pl, rng, 3)
+        pl.block_pads(1, True)  # ring B's pads stop reaching from its next opening
+        o += _climb(pl, rng, 1)
+        pl.block_pads(1, False)
+        p, R = pl.pose(0)
+        pl.set_ring_pose(0, p + R @ np.array([0.002, -0.001, 0.0]), R)
+        o += _climb(pl, rng, 2)
+        o.append(pl.step_us(70_000, None, (False, False)))  # a long step: several readings
+        outs.append(o)
+        assert k == 0 or pl.fk_iterations == plants[0].fk_iterations
+    for a, b in zip(outs[0], outs[1], strict=True):
+        assert _outputs_key(a) == _outputs_key(b)
+        assert [v.kind for v in a.new_violations] == [v.kind for v in b.new_violations]
+    ta, tb = plants[0].truth(), plants[1].truth()
+    for f in ("p", "R", "section_m", "leg_lengths_m"):
+        assert np.array_equal(getattr(ta, f), getattr(tb, f)), f
+    for f in ("holding", "clamp_fraction", "s_m", "centring_error_m", "gap_m", "fallen",
+              "tick", "t_us"):
+        assert getattr(ta, f) == getattr(tb, f), f
+    sa, sb = plants[0].tick_state(), plants[1].tick_state()
+    for f in dataclasses.fields(sa):
+        va, vb = getattr(sa, f.name), getattr(sb, f.name)
+        assert np.array_equal(va, vb) if isinstance(va, np.ndarray) else va == vb, f.name
+    assert sum(len(o.events) for o in outs[1]) > 100
+    # it climbed (several re-anchors of each ring's local model) and the blocked pads showed
+    assert np.linalg.norm(tb.p[1] - plants[1].structure.evaluate(np.array(0.5)).centre) > 0.1
+    assert any(o.pad_contact[1] == 0 and o.closed_switch[1] for o in outs[1])
+
+
 def test_the_python_reference_runs_when_asked(nat: native.Native) -> None:
     sc = load_scenario("straight_tube")
     plant = Plant(sc.structure, dataclasses.replace(sc.plant_config(), native=False))

@@ -31,7 +31,7 @@ FloatArray = NDArray[np.float64]
 log = logging.getLogger(__name__)
 
 ROOT = Path(__file__).resolve().parents[2]
-ABI_VERSION = 1
+ABI_VERSION = 2
 FK_REASONS = {1: "singular Jacobian", 2: "no convergence", 3: "crossed a singularity (sign of "
               "det J)", 4: "moved too far in one step", 5: "turned too far in one step"}
 
@@ -90,6 +90,14 @@ class Native:
         lib.pg_place_free.argtypes = [_P, _P, _P, _I, _P, _P, _D, _P, _D, _I, _D, _D, _P, _P,
                                       _P, _P, _P]
         lib.pg_place_free.restype = _I
+        lib.pg_step_layout.argtypes = [_P, _I]
+        lib.pg_step_layout.restype = _I
+        lib.pg_plant_step.argtypes = [_P, _P, ct.c_int64, _P, _I, _I, _I]
+        lib.pg_plant_step.restype = _I
+        lib.pg_plant_finish.argtypes = [_P, _P]
+        lib.pg_plant_finish.restype = None
+        lib.pg_plant_refresh.argtypes = [_P, _P]
+        lib.pg_plant_refresh.restype = None
         self.lib = lib
 
     # ---- local tubes ---------------------------------------------------------------------------
@@ -305,6 +313,79 @@ class PlantKernels:
     @property
     def free_pose(self) -> tuple[FloatArray, FloatArray]:
         return self._free[:3].copy(), self._free[3:].reshape(3, 3).copy()
+
+
+# The state layout of the whole-step kernel (hil/plant/native/plantstep.c), in the order
+# pg_step_layout reports it: the doubles' offsets, then the int64s'.
+_D_NAMES = ("SPEED", "STOP_LO", "STOP_HI", "LEG_Q", "REACH", "CTRAVEL", "INNER", "REANCHOR",
+            "ROUGH", "MOUNT", "COS_HALF", "RMIN", "RMAX", "US_Q", "NOISE", "FK_RES", "RHO", "TOL",
+            "MAX_STEP", "MAX_COS", "DET", "PAD_DIRS", "SENSOR_DIRS", "LEG_POS", "LEG_SP",
+            "LEG_BEFORE", "POSE", "U", "SEC", "GAP", "PADG", "RANGE", "US_M", "REL_PREV",
+            "SCRATCH", "SIZE")
+_I_NAMES = ("FULL_US", "N_CIRCLE", "NI", "NBR", "NB", "BEAM_AXIS", "STEPS", "ROUGH", "PERIOD",
+            "PHASE", "MAX_ITER", "P_INTERIOR", "P_BROUGH", "P_BOUNDARY", "P_CIRCLE",
+            "P_SOLVER_A", "P_SOLVER_B", "P_TUBE", "T_US", "TICK", "FALLEN", "HAS_SP", "ENABLED",
+            "STOP_MASK", "TRAVEL", "RELEASE", "BLOCKED", "ARMED", "GAP_OK", "PADG_OK",
+            "RANGE_OK", "US_ECHO", "US_T", "US_UM", "CONTACT", "HAVE_LAST", "LAST_BASE",
+            "LAST_TICK", "MOVED_BY_HAND", "KIN_STATUS", "FK_TOTAL", "NEED_ANCHOR", "FELL_NOW",
+            "UPDATED", "LEG10", "P_NOISE", "NOISE_N", "NOISE_I", "P_EV", "EV_CAP", "N_EV", "T0",
+            "SIZE")
+EV_WIDTH = 6  # ring, sensor, t_us, value_um, echo, true_m
+
+
+class StepState:
+    """The state of :func:`pg_plant_step` (the whole plant step in C): ``D`` (float64) and
+    ``I`` (int64) at the offsets ``d[NAME]``/``i[NAME]`` that the library reports, plus the
+    noise and event buffers. :class:`hil.plant.plant.Plant` fills it from its own state and,
+    in its fast mode, keeps its truth there."""
+
+    def __init__(self, kernels: PlantKernels, events_capacity: int = 64) -> None:
+        lib = kernels.lib
+        self.lib = lib
+        self.kernels = kernels
+        n = len(_D_NAMES) + len(_I_NAMES)
+        buf = np.zeros(n + 8, dtype=np.int64)
+        got = int(lib.pg_step_layout(_addr(buf), n + 8))
+        if got != n:
+            raise OSError(f"{native_path(lib)}: step layout of {got} offsets, expected {n} "
+                          "(rebuild with make firmware)")
+        offs = buf[:n].tolist()
+        self.d = dict(zip(_D_NAMES, offs[:len(_D_NAMES)], strict=True))
+        self.i = dict(zip(_I_NAMES, offs[len(_D_NAMES):], strict=True))
+        for names, table in ((_D_NAMES, self.d), (_I_NAMES, self.i)):
+            vals = [table[k] for k in names]
+            if vals != sorted(vals) or len(set(vals)) != len(vals):
+                raise OSError("plant step layout out of order (rebuild with make firmware)")
+        self.D = np.zeros(self.d["SIZE"])
+        self.I = np.zeros(self.i["SIZE"], dtype=np.int64)
+        self.D_addr, self.I_addr = _addr(self.D), _addr(self.I)
+        self.events = np.zeros((events_capacity, EV_WIDTH))
+        self.I[self.i["P_EV"]] = _addr(self.events)
+        self.I[self.i["EV_CAP"]] = events_capacity
+        self.noise = np.zeros(0)
+        self.setpoints = np.zeros(6)
+        self.sp_addr = _addr(self.setpoints)
+        # filled by the plant (hil.plant.plant.Plant._fast_state): the per-step constants
+        self.period_us = 1
+        self.noisy = False
+        self.o_noise_n = self.o_noise_i = 0
+        self.o_step: tuple[int, ...] = ()
+        self.o_out: tuple[int, ...] = ()
+
+    def set_noise(self, noise: FloatArray) -> None:
+        """A new noise buffer (σ-scaled draws, consumed in order from the start)."""
+        self.noise = np.ascontiguousarray(noise, dtype=np.float64)
+        i = self.i
+        self.I[i["P_NOISE"]] = _addr(self.noise)
+        self.I[i["NOISE_N"]] = self.noise.shape[0]
+        self.I[i["NOISE_I"]] = 0
+
+    def pose_addr(self, r: int) -> int:
+        return self.D_addr + 8 * (self.d["POSE"] + 12 * r)
+
+
+def native_path(lib: Any) -> str:
+    return str(getattr(lib, "_name", "libplantgeo.so"))
 
 
 @functools.cache

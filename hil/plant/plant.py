@@ -35,7 +35,7 @@ from hil.plant import native as plant_native
 from hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig, LegFaultHook
 from hil.plant.invariants import InvariantMonitor, TickState, Violation
 from hil.plant.kinematics import PoseSolver, swapped
-from hil.plant.native import PlantKernels, PoseBuffer
+from hil.plant.native import EV_WIDTH, PlantKernels, PoseBuffer, StepState
 from hil.plant.params import param
 from hil.plant.sensors import SensorConfig, UltrasonicModel
 from hil.plant.structures import LocalTube, Structure, ring_frame_on
@@ -89,6 +89,7 @@ class PlantConfig:
     gap_samples: int = 72  # points on a ring's inner circle for the contact check (+ parabola)
     check_invariants: bool = True
     native: bool = True  # the compiled hot paths (hil.plant.native) when built; else Python
+    native_step: bool = True  # native: the whole step as one compiled call (plantstep.c)
 
 
 @dataclass(frozen=True)
@@ -278,6 +279,250 @@ class Plant:
             if not self._gap(r) > 0.0:
                 raise ValueError(f"ring {'AB'[r]} touches the structure at the start")
         self._last_events = self._fire(-1, 0)
+        #: the whole step in one compiled call (hil/plant/native/plantstep.c), when the plant
+        #: runs on the compiled kernels anyway and no leg fault hook is set; the Python below
+        #: stays the definition (tests/test_plant_native.py compares the two bit for bit)
+        self._fast: StepState | None = None
+        self._fast_stale = False
+        if cfg.native_step and self._k is not None and self._k_solvers is not None \
+                and fault_hook is None and all(
+                self._k.tube_addr(g.tube) is not None for g in self._rings) \
+                and self.sensors.n_sensors == 3 and len(self._pad_dirs) == 3:
+            self._fast = self._fast_state()
+
+    # ---- the compiled step ------------------------------------------------------------------
+    def _fast_state(self) -> StepState:
+        assert self._k is not None and self._k_solvers is not None
+        k = self._k
+        st = StepState(k)
+        D, N, d, i = st.D, st.I, st.d, st.i
+        legs, c, sens = self.legs, self.clamps[0], self.sensors
+        bark = self.structure.roughness_amplitude > 0.0
+        for name, v in (("SPEED", legs.speed_m_s), ("STOP_LO", legs.stop_min_m),
+                        ("STOP_HI", legs.stop_max_m), ("LEG_Q", legs.quantum_m),
+                        ("REACH", c.reach_m), ("CTRAVEL", c.contact_travel_m),
+                        ("INNER", self._inner_m), ("REANCHOR", self._reanchor_m),
+                        ("ROUGH", self.structure.roughness_amplitude), ("MOUNT", k.mount_m),
+                        ("COS_HALF", k.cos_half), ("RMIN", sens.range_min_m),
+                        ("RMAX", sens.range_max_m), ("US_Q", sens.quantum_m),
+                        ("NOISE", sens.noise_m)):
+            D[d[name]] = v
+        for b, solver in enumerate(self._solvers):
+            D[d["RHO"] + b] = solver.rho
+            D[d["TOL"] + b] = solver.tol_m
+            D[d["MAX_STEP"] + b] = solver.max_step_m
+            D[d["MAX_COS"] + b] = solver.max_step_cos
+            D[d["DET"] + b] = solver._last_det_sign
+            N[i["MAX_ITER"] + b] = solver.max_iter
+            _, _, a_addr, b_addr = k._solvers[self._k_solvers[b]]
+            N[i["P_SOLVER_A"] + b] = a_addr
+            N[i["P_SOLVER_B"] + b] = b_addr
+        D[d["PAD_DIRS"]:d["PAD_DIRS"] + 9] = self._pad_dirs.reshape(9)
+        D[d["SENSOR_DIRS"]:d["SENSOR_DIRS"] + 9] = sens.directions.reshape(9)
+        for name, v in (("FULL_US", c.full_us), ("N_CIRCLE", k._n_circle), ("NI", k._ni),
+                        ("NBR", k._nbr), ("NB", k._nb),
+                        ("BEAM_AXIS", int(sens.config.model == "beam_axis")),
+                        ("STEPS", 1 if bark else 2),
+                        ("ROUGH", int(bark or sens.config.interior_always)),
+                        ("PERIOD", self.schedules[0].period_us), ("P_INTERIOR", k._int),
+                        ("P_BROUGH", k._brough), ("P_BOUNDARY", k._bnd),
+                        ("P_CIRCLE", k._circle), ("T_US", self.t_us), ("TICK", self.tick),
+                        ("FALLEN", int(self.fallen)), ("ENABLED", int(self._legs_enabled)),
+                        ("MOVED_BY_HAND", int(self._moved_by_hand)),
+                        ("FK_TOTAL", self.fk_iterations)):
+            N[i[name]] = v
+        N[i["STOP_MASK"]] = legs.end_stop_mask
+        N[i["HAVE_LAST"]] = 0  # no move yet
+        for r in range(2):
+            N[i["PHASE"] + r] = self.schedules[r].phase_us
+            N[i["TRAVEL"] + r] = self.clamps[r].travel_us
+            N[i["RELEASE"] + r] = int(self.clamps[r].release)
+            N[i["BLOCKED"] + r] = int(self._pads_blocked[r])
+            N[i["ARMED"] + r] = int(self._block_armed[r])
+            for kk in range(3):
+                D[d["US_M"] + 3 * r + kk] = self._us_m[r][kk]
+                N[i["US_ECHO"] + 3 * r + kk] = int(self._us_echo[r][kk])
+                N[i["US_T"] + 3 * r + kk] = self._us_t[r][kk]
+                N[i["US_UM"] + 3 * r + kk] = self._us_um[r][kk]
+            self._fast_push_ring(st, r)
+        D[d["LEG_POS"]:d["LEG_POS"] + 6] = legs.position_m
+        legs.position_m = D[d["LEG_POS"]:d["LEG_POS"] + 6]  # a view: the C state is the truth
+        st.set_noise(self._draw_noise(4096))
+        st.lib.pg_plant_refresh(st.D_addr, st.I_addr)
+        # the offsets the per-step code reads (one lookup here instead of one a step)
+        st.period_us = self.schedules[0].period_us
+        st.noisy = sens.noise_m > 0.0
+        st.o_noise_n, st.o_noise_i = i["NOISE_N"], i["NOISE_I"]
+        st.o_step = (i["T_US"], i["TICK"], i["FALLEN"], i["TRAVEL"], i["FK_TOTAL"],
+                     i["KIN_STATUS"], i["FELL_NOW"], i["N_EV"])
+        st.o_out = (i["US_UM"], i["US_ECHO"], i["US_T"], i["FULL_US"], i["TRAVEL"], i["LEG10"],
+                    i["STOP_MASK"], i["CONTACT"], i["UPDATED"])
+        return st
+
+    def _draw_noise(self, n: int) -> FloatArray:
+        """The next ``n`` noise draws of the sensors (the same stream as one ``measure`` call
+        per reading: numpy's generator gives the same values one by one or in a block)."""
+        sigma = self.sensors.noise_m
+        return self.rng.normal(0.0, sigma, size=n) if sigma > 0.0 else np.zeros(0)
+
+    def _fast_push_ring(self, st: StepState, r: int) -> None:
+        """Ring ``r``'s geometry (pose, local tube, section) into the compiled state; its
+        cached gaps and ranges are dropped."""
+        assert self._k is not None
+        g = self._rings[r]
+        D, N, d, i = st.D, st.I, st.d, st.i
+        D[d["POSE"] + 12 * r:d["POSE"] + 12 * r + 3] = g.p
+        D[d["POSE"] + 12 * r + 3:d["POSE"] + 12 * r + 12] = g.R.reshape(9)
+        D[d["U"] + r] = g.u
+        D[d["SEC"] + 2 * r:d["SEC"] + 2 * r + 2] = g.section
+        addr = self._k.tube_addr(g.tube)
+        if addr is None:
+            raise RuntimeError(f"ring {'AB'[r]}: a local tube the compiled step cannot use")
+        N[i["P_TUBE"] + r] = addr
+        N[i["GAP_OK"] + r] = 0
+        N[i["PADG_OK"] + r] = 0
+        N[i["RANGE_OK"] + 3 * r:i["RANGE_OK"] + 3 * r + 3] = 0
+
+    def _fast_pull(self) -> None:
+        """The Python view of the rings and readings from the compiled state (before anything
+        reads or changes them: truth, poses, set_ring_pose)."""
+        st = self._fast
+        if st is None or not self._fast_stale:
+            return
+        self._fast_stale = False
+        D, N, d, i = st.D, st.I, st.d, st.i
+        for r, g in enumerate(self._rings):
+            base = d["POSE"] + 12 * r
+            g.p = D[base:base + 3].copy()
+            g.R = D[base + 3:base + 12].reshape(3, 3).copy()
+            if g.pose is not None:
+                g.pose.set(g.p, g.R)
+            g.u = float(D[d["U"] + r])
+            g.section = D[d["SEC"] + 2 * r:d["SEC"] + 2 * r + 2].copy()
+            g.gap = float(D[d["GAP"] + r]) if N[i["GAP_OK"] + r] else None
+            g.pad_gaps = tuple(D[d["PADG"] + 3 * r:d["PADG"] + 3 * r + 3].tolist()) \
+                if N[i["PADG_OK"] + r] else None
+            g.ranges = [float(D[d["RANGE"] + 3 * r + kk]) if N[i["RANGE_OK"] + 3 * r + kk]
+                        else None for kk in range(3)]
+            self._us_m[r] = D[d["US_M"] + 3 * r:d["US_M"] + 3 * r + 3].tolist()
+            self._us_echo[r] = [bool(v) for v in N[i["US_ECHO"] + 3 * r:i["US_ECHO"] + 3 * r + 3]]
+            self._us_t[r] = N[i["US_T"] + 3 * r:i["US_T"] + 3 * r + 3].tolist()
+        um = N[i["US_UM"]:i["US_UM"] + 6].tolist()
+        self._us_um = (tuple(um[:3]), tuple(um[3:]))
+        self._us_echo_t = (tuple(self._us_echo[0]), tuple(self._us_echo[1]))
+        self._us_t_t = (tuple(self._us_t[0]), tuple(self._us_t[1]))
+        mask = int(N[i["STOP_MASK"]])
+        self.legs.at_stop = np.array([bool(mask >> b & 1) for b in range(6)])
+        self._solvers[0]._last_det_sign = float(D[d["DET"]])
+        self._solvers[1]._last_det_sign = float(D[d["DET"] + 1])
+
+    def _fast_anchor(self, st: StepState) -> None:
+        """Re-anchor the rings the compiled step asked for (Plant._update_section from its
+        second attempt on)."""
+        assert self._k is not None
+        D, N, d, i = st.D, st.I, st.d, st.i
+        for r in range(2):
+            if not N[i["NEED_ANCHOR"] + r]:
+                continue
+            g = self._rings[r]
+            pose = _Addr(st.pose_addr(r))
+            u = float(D[d["U"] + r])
+            x = y = 0.0
+            for attempt in range(1, 8):
+                g.tube = self.structure.local_tube(g.tube.s0 + u)
+                res = self._k.section(g.tube, pose, 0.0)  # type: ignore[arg-type]
+                if res is None:
+                    raise RuntimeError(f"ring {'AB'[r]}: a local tube the compiled step "
+                                       "cannot use")
+                u, x, y = res
+                if abs(u) <= self._reanchor_m or attempt == 7:
+                    break
+            addr = self._k.tube_addr(g.tube)
+            assert addr is not None
+            N[i["P_TUBE"] + r] = addr
+            D[d["U"] + r] = u
+            D[d["SEC"] + 2 * r] = x
+            D[d["SEC"] + 2 * r + 1] = y
+
+    def _step_fast(self, st: StepState, dt_us: int, sp: FloatArray | None,
+                   clamp_release: Sequence[bool], legs_enabled: bool,
+                   defer_invariants: bool) -> PlantOutputs:
+        N, i = st.I, st.i
+        lib = st.lib
+        # readings due in this step: at most dt·n/period + 2 per ring
+        due = 2 * (dt_us * 3 // st.period_us + 2)
+        if due > st.events.shape[0]:
+            st.events = np.zeros((due, EV_WIDTH))
+            N[i["P_EV"]] = st.events.ctypes.data
+            N[i["EV_CAP"]] = due
+        if st.noisy:
+            left = int(N[st.o_noise_n] - N[st.o_noise_i])
+            if left < due:
+                st.set_noise(np.concatenate([st.noise[st.noise.shape[0] - left:],
+                                             self._draw_noise(max(4096, due))]))
+        if sp is not None:
+            st.setpoints[:] = sp
+        self.legs.setpoint_m = sp
+        self._fast_stale = True
+        rel_a, rel_b = bool(clamp_release[0]), bool(clamp_release[1])
+        rc = lib.pg_plant_step(st.D_addr, st.I_addr, dt_us, None if sp is None else st.sp_addr,
+                               rel_a, rel_b, bool(legs_enabled))
+        if rc == 1:
+            self._fast_anchor(st)
+            lib.pg_plant_finish(st.D_addr, st.I_addr)
+        iv = N.tolist()
+        (o_t, o_tick, o_fallen, o_travel, o_fk, o_kin, o_fell, o_nev) = st.o_step
+        t1 = iv[o_t]
+        self.t_us, self.tick = t1, iv[o_tick]
+        self.fallen = bool(iv[o_fallen])
+        self._legs_enabled = bool(legs_enabled)
+        ca, cb = self.clamps
+        ca.travel_us, cb.travel_us = iv[o_travel], iv[o_travel + 1]
+        ca.release, cb.release = rel_a, rel_b
+        self.fk_iterations = iv[o_fk]
+        status = iv[o_kin]
+        self._kin_error = ""
+        if status:
+            reason = plant_native.FK_REASONS[status]
+            if status == 2:
+                reason = f"no convergence (residual {float(st.D[st.d['FK_RES']]):.3g} m)"
+            self._kin_error = reason
+            log.debug("t = %.3f s: forward kinematics failed (%s): leg step undone",
+                      t1 * 1e-6, reason)
+        if iv[o_fell]:
+            log.error("t = %.3f s: no ring holds: the robot falls", t1 * 1e-6)
+        n_ev = iv[o_nev]
+        events: tuple[SensorEvent, ...] = tuple([
+            SensorEvent(int(e[0]), int(e[1]), int(e[2]), int(e[3]), bool(e[4]), e[5])
+            for e in st.events[:n_ev].tolist()]) if n_ev else ()
+        self._last_events = events
+        new: tuple[Violation, ...] = ()
+        if self.config.check_invariants:
+            self._invariants_due = True
+            if not defer_invariants:
+                new = self.check_invariants_now()
+        return self._fast_outputs(st, events, new, iv)
+
+    def _fast_outputs(self, st: StepState, events: tuple[SensorEvent, ...],
+                      new_violations: tuple[Violation, ...],
+                      iv: list[int] | None = None) -> PlantOutputs:
+        if iv is None:
+            iv = st.I.tolist()
+        o_um, o_echo, o_t, o_full, o_travel, o_leg, o_stop, o_contact, o_upd = st.o_out
+        um, tt = iv[o_um:o_um + 6], iv[o_t:o_t + 6]
+        e = [v != 0 for v in iv[o_echo:o_echo + 6]]
+        full = iv[o_full]
+        ta, tb = iv[o_travel], iv[o_travel + 1]
+        return PlantOutputs(
+            tick=self.tick, t_us=self.t_us, leg_pos_10um=tuple(iv[o_leg:o_leg + 6]),
+            leg_end_stop=iv[o_stop], leg_drive_fault=0,
+            pad_contact=(iv[o_contact], iv[o_contact + 1]),
+            closed_switch=(ta == full, tb == full), open_switch=(ta == 0, tb == 0),
+            us_um=(tuple(um[:3]), tuple(um[3:])), us_echo=(tuple(e[:3]), tuple(e[3:])),
+            us_time_us=(tuple(tt[:3]), tuple(tt[3:])),
+            us_updated=(iv[o_upd] != 0, iv[o_upd + 1] != 0),
+            events=events, new_violations=new_violations, fallen=self.fallen,
+        )
 
     # ---- geometry ---------------------------------------------------------------------------
     def _new_geometry(self, p: FloatArray, R: FloatArray) -> _RingGeometry:
@@ -375,6 +620,9 @@ class Plant:
         """Fault injection: ring ``r``'s pads stop reaching the surface — from the next time its
         clamp is not holding (a clamp that holds keeps holding until it opens)."""
         self._pads_blocked[r] = blocked
+        if self._fast is not None:
+            st = self._fast
+            st.I[st.i["BLOCKED"] + r] = int(blocked)
 
     def _contacts(self, r: int) -> tuple[bool, ...]:
         c = self.clamps[r]
@@ -431,6 +679,9 @@ class Plant:
         self.check_invariants_now()
         sp = None if leg_setpoints_m is None else np.asarray(leg_setpoints_m,
                                                              dtype=np.float64).reshape(6)
+        if self._fast is not None:
+            return self._step_fast(self._fast, dt_us, sp, clamp_release, legs_enabled,
+                                   defer_invariants)
         t0, t1 = self.t_us, self.t_us + dt_us
         self._kin_error = ""
         self._legs_enabled = bool(legs_enabled)
@@ -561,11 +812,17 @@ class Plant:
 
     # ---- outputs and truth ------------------------------------------------------------------
     def holding(self) -> tuple[bool, bool]:
+        st = self._fast
+        if st is not None:
+            c = st.i["CONTACT"]
+            return bool(st.I[c] == 7), bool(st.I[c + 1] == 7)
         return self._holding(RING_A), self._holding(RING_B)
 
     def outputs(self, events: tuple[SensorEvent, ...] | None = None,
                 new_violations: tuple[Violation, ...] = ()) -> PlantOutputs:
         ev = self._last_events if events is None else events
+        if self._fast is not None:
+            return self._fast_outputs(self._fast, ev, new_violations)
         pads = (Clamp.contact_mask(self._contacts(0)), Clamp.contact_mask(self._contacts(1)))
         us_um = self._us_um
         rings = {e.ring for e in ev}
@@ -586,18 +843,30 @@ class Plant:
         return TickState(
             t_us=self.t_us, holding=hold, leg_lengths_m=self.legs.position_m,
             leg_setpoints_m=self.legs.setpoint_m, legs_enabled=self._legs_enabled,
-            ring_gap_m=(self._gap(0), self._gap(1)),
+            ring_gap_m=self._gaps(),
             centring_error_m=self.centring_errors(), fallen=self.fallen,
             kinematics_error=self._kin_error,
         )
 
+    def _gaps(self) -> tuple[float, float]:
+        st = self._fast
+        if st is not None:
+            g = st.d["GAP"]
+            return float(st.D[g]), float(st.D[g + 1])
+        return self._gap(0), self._gap(1)
+
     def centring_errors(self) -> tuple[float, float]:
         """True centring error of each ring (m), from the local models."""
+        st = self._fast
+        if st is not None:
+            sec = st.D[st.d["SEC"]:st.d["SEC"] + 4].tolist()
+            return math.hypot(sec[0], sec[1]), math.hypot(sec[2], sec[3])
         a, b = self._rings
         return (math.hypot(float(a.section[0]), float(a.section[1])),
                 math.hypot(float(b.section[0]), float(b.section[1])))
 
     def truth(self) -> PlantTruth:
+        self._fast_pull()
         a, b = self._rings
         return PlantTruth(
             tick=self.tick, t_us=self.t_us, p=np.stack([a.p, b.p]), R=np.stack([a.R, b.R]),
@@ -606,24 +875,29 @@ class Plant:
             leg_lengths_m=self.legs.position_m.copy(),
             s_m=(a.tube.s0 + a.u, b.tube.s0 + b.u),
             section_m=np.stack([a.section, b.section]), centring_error_m=self.centring_errors(),
-            gap_m=(self._gap(0), self._gap(1)), fallen=self.fallen,
+            gap_m=self._gaps(), fallen=self.fallen,
         )
 
     def ring_s(self, r: int) -> float:
         """Centre-line parameter of ring ``r``'s section (``truth().s_m[r]``, without the rest
         of the truth)."""
         g = self._rings[r]
+        st = self._fast
+        if st is not None:
+            return g.tube.s0 + float(st.D[st.d["U"] + r])
         return g.tube.s0 + g.u
 
     def exact_section(self, r: int) -> tuple[FloatArray, float]:
         """The structure's centre in ring ``r``'s plane from the exact centre line (not the
         local model): ring coordinates ``(x, y)`` (m) and the centre-line parameter."""
+        self._fast_pull()
         g = self._rings[r]
         local, s = self.structure.cross_section(g.p, g.R, g.tube.s0 + g.u)
         return local[:2], float(s)
 
     def pose(self, r: int) -> tuple[FloatArray, FloatArray]:
         """World pose ``(p, R)`` of ring ``r`` (copies)."""
+        self._fast_pull()
         g = self._rings[r]
         return g.p.copy(), g.R.copy()
 
@@ -635,6 +909,7 @@ class Plant:
     def set_ring_pose(self, r: int, p: ArrayLike, R: ArrayLike) -> None:
         """Put ring ``r`` somewhere else (tests and fault injection; the legs are not changed,
         so the poses need not agree with them)."""
+        self._fast_pull()
         g = self._rings[r]
         p_arr, R_arr = np.array(p, dtype=np.float64), np.array(R, dtype=np.float64)
         _, s = self.structure.cross_section(p_arr, R_arr, g.tube.s0 + g.u)
@@ -642,6 +917,20 @@ class Plant:
         self._set_pose(r, p_arr, R_arr)
         self._moved_by_hand = True
         self._last_rel = None
+        st = self._fast
+        if st is not None:
+            self._fast_push_ring(st, r)
+            st.I[st.i["MOVED_BY_HAND"]] = 1
+            st.I[st.i["HAVE_LAST"]] = 0
+            st.lib.pg_plant_refresh(st.D_addr, st.I_addr)
+
+
+class _Addr:
+    """An address where a kernel expects a :class:`PoseBuffer` (a pose inside the compiled
+    step's state)."""
+
+    def __init__(self, addr: int) -> None:
+        self.addr = addr
 
 
 def u_vec(tube: LocalTube, u: float) -> FloatArray:

@@ -18,6 +18,8 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "plantgeo.h"
+
 #define PG_C0 0
 #define PG_T0 3
 #define PG_K0 6
@@ -46,7 +48,7 @@ int pg_fk_solve(const double *base, const double *moving, double rho, const doub
                 double max_step_cos, double *det_sign, double *p_out, double *R_out,
                 int *iterations, double *residual);
 
-int pg_abi_version(void) { return 1; }
+int pg_abi_version(void) { return 2; }
 
 static inline double dot3(const double *a, const double *b)
 {

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import struct
 
 import numpy as np
 import pytest
@@ -21,7 +22,7 @@ from hil.plant.sensors import SensorConfig, UltrasonicModel
 from hil.plant.structures import STRUCTURE_KINDS, ring_frame_on
 from hil.reference.bench import valid_workspace_poses
 from hil.reference.ik import ik
-from hil.reference.rotation import euler_zyx_deg, random_small_rotations
+from hil.reference.rotation import axis_angle_deg, euler_zyx_deg, random_small_rotations
 from hil.robot import DEFAULT_ROBOT
 from hil.scenario import load_scenario
 
@@ -150,3 +151,63 @@ def test_the_python_reference_runs_when_asked(nat: native.Native) -> None:
     plant = Plant(sc.structure, dataclasses.replace(sc.plant_config(), native=False))
     assert plant.native is None and plant.sensors.native is None
     assert nat.path == native.library_path()
+
+
+def _cone_states(st, model, rng, n):  # noqa: ANN001, ANN202 - test helper
+    """Sensor states near a rough structure: rings off-centre by up to 20 mm and tilted up to 5°
+    (all three sensors); the apex moved along the beam axis from its mount to inside the bark
+    (the nearest echo at every distance, and the apex inside: a zero range); the beam turned
+    by up to 120°."""
+    for _ in range(n):
+        s = rng.uniform(0.3, st.length - 0.3)
+        p, R = ring_frame_on(st, s, rng.uniform(-180.0, 180.0))
+        R = R @ euler_zyx_deg(*rng.uniform(-5.0, 5.0, 3))
+        p = p + R @ np.array([*rng.uniform(-0.02, 0.02, 2), 0.0])
+        _, s2 = st.cross_section(p, R)
+        tube = st.local_tube(float(s2) + rng.uniform(-0.01, 0.01))
+        z = np.ascontiguousarray(R[:, 2])
+        for k in range(3):
+            q, b = model.apex_and_axis(p, R, k)
+            yield tube, q, b, z
+            yield tube, q + rng.uniform(0.0, 0.1) * b, b, z
+            # the beam turned away from the surface normal (the foot out of the cone; at the
+            # largest angles the whole cone misses the tube)
+            axis = np.cross(b, rng.normal(size=3))
+            b2 = axis_angle_deg(axis / np.linalg.norm(axis), rng.choice(
+                [rng.uniform(0.0, 40.0), rng.uniform(60.0, 120.0)], p=[0.8, 0.2])) @ b
+            z2 = z - (z @ b2) * b2
+            yield tube, q, b2, z2 / np.linalg.norm(z2)
+
+
+@pytest.mark.parametrize("case", ["palm_trunk", "rough_40_modes", "interior_always_smooth"])
+def test_the_pruned_cone_is_bit_identical_to_every_ray(case: str, nat: native.Native) -> None:
+    """pg_cone_range skips the bark of the rays that cannot be the nearest echo; its reading
+    must be the very double of pg_cone_range_all, which evaluates every ray (NaN and the sign
+    of a zero included)."""
+    if case == "palm_trunk":
+        st, cfg = load_scenario("palm_trunk").structure, SensorConfig()
+    elif case == "rough_40_modes":  # deep bark, many modes: more rays near the minimum
+        st = STRUCTURE_KINDS["palm_trunk"](roughness_mm=12.0, roughness_modes=40,
+                                           roughness_seed=3)
+        cfg = SensorConfig()
+    else:  # the rough branch on a smooth tube: no bark to bound
+        st, cfg = STRUCTURE_KINDS["helix"](), SensorConfig(interior_always=True)
+    model = UltrasonicModel(DEFAULT_ROBOT, cfg, nat)
+    cone = model._cone
+    assert cone is not None
+    rough = st.roughness_amplitude > 0.0 or cfg.interior_always
+    assert rough
+    rng = np.random.default_rng(23)
+    seen = {"foot in": 0, "foot out": 0, "inside": 0, "no echo": 0, "echo": 0}
+    for tube, q, b, z in _cone_states(st, model, rng, 150):
+        a = cone.range(tube, q, b, z, rough)
+        ref = cone.range(tube, q, b, z, rough, pruned=False)
+        assert a is not None and ref is not None
+        assert struct.pack("<d", a) == struct.pack("<d", ref), (a, ref, q, b)
+        _, rv, rho = tube.radial(q)
+        seen["foot in" if float(-rv @ b / rho) >= model.cos_half else "foot out"] += 1
+        seen["inside"] += a == 0.0
+        seen["no echo" if math.isnan(a) else "echo"] += 1
+    # the states cover both sides of the cone's foot test, apexes in the bark, and echoes
+    assert seen["foot in"] > 100 and seen["foot out"] > 100, seen
+    assert seen["inside"] > 5 and seen["no echo"] > 5 and seen["echo"] > 1000, seen

@@ -9,6 +9,11 @@ sensor (:meth:`hil.plant.sensors.UltrasonicModel._cone_range`), the ring-gap sam
 (:meth:`hil.plant.kinematics.PoseSolver.solve`). ``tests/test_plant_native.py`` compares them
 over random states. A plant uses them when ``PlantConfig.native`` is set (the default) and the
 library is built; otherwise it runs the Python reference (a log line says so).
+
+On a rough structure the cone evaluates the bark only on the rays that can be the nearest echo
+(rigorous bounds on the others, no trigonometry or a polynomial cosine); ``pg_cone_range_all``
+evaluates it on every ray, the definition the pruned reading equals bit for bit (the tests
+compare them; ``python -m hil.plant.bench`` times both).
 """
 
 # ruff: noqa: N803, N806
@@ -31,7 +36,7 @@ FloatArray = NDArray[np.float64]
 log = logging.getLogger(__name__)
 
 ROOT = Path(__file__).resolve().parents[2]
-ABI_VERSION = 1
+ABI_VERSION = 3
 FK_REASONS = {1: "singular Jacobian", 2: "no convergence", 3: "crossed a singularity (sign of "
               "det J)", 4: "moved too far in one step", 5: "turned too far in one step"}
 
@@ -75,6 +80,8 @@ class Native:
         lib.pg_ray_hit.restype = None
         lib.pg_cone_range.argtypes = [_P, _P, _P, _P, _P, _I, _P, _I, _P, _I, _D, _I]
         lib.pg_cone_range.restype = _D
+        lib.pg_cone_range_all.argtypes = lib.pg_cone_range.argtypes
+        lib.pg_cone_range_all.restype = _D
         lib.pg_ring_gap.argtypes = [_P, _P, _P, _P, _I, _D]
         lib.pg_ring_gap.restype = _D
         lib.pg_fk_solve.argtypes = [_P, _P, _D, _P, _P, _P, _D, _I, _D, _D, _P, _P, _P, _P, _P]
@@ -147,7 +154,10 @@ class ConeKernel:
         self.cos_half = cos_half
 
     def range(self, tube: LocalTube, q: FloatArray, b: FloatArray, z: FloatArray,
-              rough: bool) -> float | None:
+              rough: bool, pruned: bool = True) -> float | None:
+        """The cone's reading, or None when the tube is unsupported. ``pruned=False`` runs
+        ``pg_cone_range_all``, which evaluates the bark on every ray of the rough cone: the
+        definition the pruned ``pg_cone_range`` equals bit for bit."""
         t = self.native.tube(tube)
         if t is None:
             return None
@@ -155,7 +165,8 @@ class ConeKernel:
         B = np.ascontiguousarray(b, dtype=np.float64)
         Z = np.ascontiguousarray(z, dtype=np.float64)
         (ia, ni), (ra, nr), (ba, nb) = self._args
-        return float(self.native.lib.pg_cone_range(
+        fn = self.native.lib.pg_cone_range if pruned else self.native.lib.pg_cone_range_all
+        return float(fn(
             t[1], _addr(Q), _addr(B), _addr(Z), ia, ni, ra, nr, ba, nb, self.cos_half,
             int(rough)))
 

@@ -7,6 +7,8 @@
  *   pg_signed_distance  hil.plant.structures.LocalTube.signed_distance
  *   pg_ray_hit          hil.plant.structures.LocalTube.ray_hit (cylinder hit + refine_hit)
  *   pg_cone_range       hil.plant.sensors.UltrasonicModel._cone_range
+ *   pg_cone_range_all   the same without pruning the rough cone's rays: the definition
+ *                       pg_cone_range equals bit for bit (its reference in the tests)
  *   pg_ring_gap         hil.plant.plant.Plant._gap (before the bark bound is subtracted)
  *   pg_fk_solve         hil.plant.kinematics.PoseSolver.solve
  *
@@ -39,6 +41,10 @@ double pg_cone_range(const double *tube, const double *q, const double *b, const
                      const double *interior, int n_interior, const double *boundary_rough,
                      int n_boundary_rough, const double *boundary, int n_boundary,
                      double cos_half, int rough);
+double pg_cone_range_all(const double *tube, const double *q, const double *b, const double *z,
+                         const double *interior, int n_interior, const double *boundary_rough,
+                         int n_boundary_rough, const double *boundary, int n_boundary,
+                         double cos_half, int rough);
 double pg_ring_gap(const double *tube, const double *p, const double *R, const double *circle,
                    int n, double inner);
 int pg_fk_solve(const double *base, const double *moving, double rho, const double *L,
@@ -46,7 +52,7 @@ int pg_fk_solve(const double *base, const double *moving, double rho, const doub
                 double max_step_cos, double *det_sign, double *p_out, double *R_out,
                 int *iterations, double *residual);
 
-int pg_abi_version(void) { return 1; }
+int pg_abi_version(void) { return 3; }
 
 static inline double dot3(const double *a, const double *b)
 {
@@ -178,6 +184,273 @@ static void ray_of(const double *coef, const double *basis, double *out)
     }
 }
 
+/* ---- the rough cone: the minimum over rays of one Newton step on the bark ----------------- */
+
+/* Ray i of the rough cone's set: the interior rays, the boundary rays, then the foot direction
+ * (when it lies in the cone). */
+static void rough_ray(int i, const double *basis, const double *foot, const double *interior,
+                      int n_interior, const double *boundary_rough, double *D)
+{
+    if (i < n_interior) {
+        ray_of(interior + 3 * i, basis, D);
+    } else if (foot == NULL) {
+        ray_of(boundary_rough + 3 * (i - n_interior), basis, D);
+    } else {
+        D[0] = foot[0];
+        D[1] = foot[1];
+        D[2] = foot[2];
+    }
+}
+
+/* The definition: every ray's refined hit (ray_hit1 with one Newton step), the first smallest
+ * that is not NaN. */
+static double cone_rough_all(const double *tube, const double *q, const double *basis,
+                             const double *foot, int foot_in, const double *interior,
+                             int n_interior, const double *boundary_rough, int n_boundary_rough)
+{
+    double best = NAN;
+    int n_rays = n_interior + n_boundary_rough + (foot_in ? 1 : 0);
+    for (int i = 0; i < n_rays; ++i) {
+        double D[3];
+        rough_ray(i, basis, i < n_interior + n_boundary_rough ? NULL : foot, interior,
+                  n_interior, boundary_rough, D);
+        double t = ray_hit1(tube, q, D, 1);
+        if (!isnan(t) && (isnan(best) || t < best)) {
+            best = t;
+        }
+    }
+    return best;
+}
+
+/* The last lines of refine_hit's loop body: t + step, step = -g/dg (when dg < -0.05) clamped
+ * to ±1 cm, then max(·, 0). Every operation is monotone in g (dg < 0), so g ∈ [g_lo, g_hi]
+ * puts the result in [newton_end(t, g_lo, dg), newton_end(t, g_hi, dg)] (rounding included). */
+static double newton_end(double t, double g, double dg)
+{
+    double step = dg < -0.05 ? -g / dg : 0.0;
+    if (step > 0.01) {
+        step = 0.01;
+    } else if (step < -0.01) {
+        step = -0.01;
+    }
+    t = t + step;
+    if (t < 0.0) {
+        t = 0.0;
+    }
+    return t;
+}
+
+#define PG_MAX_CONE_RAYS 512
+#define PG_MAX_MODES 256
+#define PG_BARK_SANE 1e100 /* bound on |tube parameters|, |u| and rho: cos's argument is finite */
+#define PG_BARK_MARGIN 1e-9 /* m, added to every bound on the bark (they are rigorous already) */
+#define PG_COS_ARG_MAX 1e6 /* |argument| up to which cos_poly's error is bounded */
+/* |cos_poly(x) - cos(x)| for |x| ≤ PG_COS_ARG_MAX: the first omitted Taylor term at
+ * |r| ≤ π + 1e-9, r^16/16! < 4.31e-6, the reduction's error (≤ 1e-14 (|x| + 1) ≤ 1.1e-8), the
+ * coefficients' and Horner's rounding (< 1e-14) and libm's cos (1 ulp) */
+#define PG_COS_POLY_ERR 5e-6
+
+/* cos(x) for |x| ≤ PG_COS_ARG_MAX, to within PG_COS_POLY_ERR: x reduced by the nearest
+ * multiple of 2π (|r| ≤ π + |x|·1e-15; the error of r is below |x|·2e-16 + 2.3e-16), then the
+ * Taylor polynomial of degree 14. */
+static double cos_poly(double x)
+{
+    double k = (double)(int)(x * 0.15915494309189535 + (x >= 0.0 ? 0.5 : -0.5));
+    double r = x - k * 6.283185307179586;
+    double r2 = r * r;
+    return 1.0 + r2 * (-0.5 + r2 * (4.1666666666666664e-02 + r2 * (-1.3888888888888889e-03 +
+           r2 * (2.4801587301587302e-05 + r2 * (-2.7557319223985893e-07 +
+           r2 * (2.0876756987868100e-09 + r2 * -1.1470745597729725e-11))))));
+}
+
+/* One ray of the rough cone between the tiers of cone_rough_pruned. */
+struct cone_ray {
+    double lb, ub, r, t, u, rho, dg, rv[3];
+};
+
+/* The bark's modes for tier 1: in decreasing |amp|, with the sums of |amp| from each on, and
+ * the bound on the error of a sum of cos_poly terms against the computed bark. */
+struct cone_bark {
+    int n, order[PG_MAX_MODES];
+    double rest[PG_MAX_MODES + 1], err;
+    double rest_err[PG_MAX_MODES]; /* rest[j + 1] + err */
+};
+
+/* Tier 1 of cone_rough_pruned on ray p: the modes in decreasing |amp| with cos_poly for cos,
+ * the ones not evaluated yet bounded by their |amp|, stopping as soon as that proves p's value
+ * above bound. Returns 0 then; 1 with p->lb, p->ub within ~2·A·PG_COS_POLY_ERR/|dg| of each
+ * other; -1 when an argument is too large for cos_poly (p keeps its tier-0 lb). */
+static int bark_tier1(const double *tube, const struct cone_bark *cb, struct cone_ray *p,
+                      double bound)
+{
+    int n = cb->n;
+    const double *amp = tube + PG_MODES, *m = amp + n, *kz = m + n, *ph = kz + n;
+    double phi = atan2(dot3(p->rv, tube + PG_N2), dot3(p->rv, tube + PG_N1));
+    double s = tube[PG_S0] + p->u;
+    /* the value exceeds bound about when the bark's upper bound is below H (never when
+     * bound - t ≥ 0.01, the largest step): a cheap test before the rigorous one */
+    double lim = bound - p->t;
+    double H = lim < 0.01 ? (p->rho - p->r) + lim * p->dg : -INFINITY;
+    double acc = 0.0;
+    for (int j = 0; j < n; ++j) {
+        int k = cb->order[j];
+        double x = phi * m[k] + s * kz[k] + ph[k];
+        if (!(fabs(x) <= PG_COS_ARG_MAX)) {
+            return -1;
+        }
+        acc += cos_poly(x) * amp[k];
+        double hi = acc + cb->rest_err[j];
+        if (hi < H && j + 1 < n && newton_end(p->t, p->rho - (p->r + hi), p->dg) > bound) {
+            return 0;
+        }
+    }
+    p->lb = newton_end(p->t, p->rho - (p->r + (acc + cb->err)), p->dg);
+    p->ub = newton_end(p->t, p->rho - (p->r + (acc - cb->err)), p->dg);
+    return 1;
+}
+
+/* cone_rough_all without evaluating the bark of rays that cannot be the minimum.
+ *
+ * A ray's refined hit is newton_end(t, g, dg) with g = rho - surface_radius(u, rv) at the
+ * cylinder hit. surface_radius is r = r0 + dr0·u plus acc = Σ amp_k cos(·), a sum of n terms;
+ * newton_end is monotone in g, and the computed g in acc (rounding is monotone), so bounds on
+ * the computed acc give bounds lb ≤ value ≤ ub. Three tiers, each skipping the rays whose lb
+ * exceeds `bound`, the smallest value or upper bound seen so far (≥ the minimum):
+ *  0. no trigonometry: |acc| ≤ A = Σ|amp_k| (|cos| ≤ 1); when dg ≥ -0.05 the step is 0 and
+ *     the value exact without the bark;
+ *  1. acc to within A·PG_COS_POLY_ERR with a polynomial for cos (bark_tier1), first on the
+ *     rays of smallest tier-0 lb, which sets a tight bound early;
+ *  2. the exact value, by refine_hit's very operations on the very operands.
+ * Every ray skipped is strictly larger than the minimum. The minimum is then taken over the
+ * evaluated values in the original ray order, so the result (ties and the sign of a zero
+ * included) is the bit-for-bit cone_rough_all. Bounded parameters (|·| ≤ PG_BARK_SANE,
+ * checked per tube, and |u|, rho per ray) keep every intermediate finite, so an evaluated
+ * value is never NaN when one of its bounds is used; a tube outside them, or too many rays or
+ * modes, runs cone_rough_all. */
+static double cone_rough_pruned(const double *tube, const double *q, const double *basis,
+                                const double *foot, int foot_in, const double *interior,
+                                int n_interior, const double *boundary_rough,
+                                int n_boundary_rough)
+{
+    int n_rays = n_interior + n_boundary_rough + (foot_in ? 1 : 0);
+    int n_modes = (int)tube[PG_NMODES];
+    int sane = n_modes > 0 && n_modes <= PG_MAX_MODES && tube[PG_SMOOTH] == 0.0 &&
+               n_rays > 0 && n_rays <= PG_MAX_CONE_RAYS;
+    for (int k = 0; sane && k < PG_MODES + 4 * n_modes; ++k) {
+        sane = k == PG_SMOOTH || k == PG_NMODES || fabs(tube[k]) <= PG_BARK_SANE; /* not NaN */
+    }
+    if (!sane) {
+        return cone_rough_all(tube, q, basis, foot, foot_in, interior, n_interior,
+                              boundary_rough, n_boundary_rough);
+    }
+    const double *amp = tube + PG_MODES;
+    struct cone_bark cb;
+    cb.n = n_modes;
+    for (int k = 0; k < n_modes; ++k) { /* insertion sort by decreasing |amp| */
+        int j = k;
+        while (j > 0 && fabs(amp[cb.order[j - 1]]) < fabs(amp[k])) {
+            cb.order[j] = cb.order[j - 1];
+            --j;
+        }
+        cb.order[j] = k;
+    }
+    cb.rest[n_modes] = 0.0;
+    for (int j = n_modes - 1; j >= 0; --j) {
+        cb.rest[j] = cb.rest[j + 1] + fabs(amp[cb.order[j]]);
+    }
+    /* |computed bark| ≤ the sum of |amp| in the original order ≤ A (the sums' orders differ by
+     * less than 2n·eps relative) */
+    double A = cb.rest[0] * (1.0 + 1e-15 * (double)n_modes) + PG_BARK_MARGIN;
+    /* and the rounding of the n products and sums and of rest[] (2n·eps relative) */
+    cb.err = cb.rest[0] * (PG_COS_POLY_ERR + 1e-15 * (double)n_modes) + PG_BARK_MARGIN;
+    for (int j = 0; j < n_modes; ++j) {
+        cb.rest_err[j] = cb.rest[j + 1] + cb.err;
+    }
+
+    struct cone_ray ray[PG_MAX_CONE_RAYS];
+    int pend[PG_MAX_CONE_RAYS]; /* rays whose value needs the bark, in ray order */
+    double val[PG_MAX_CONE_RAYS]; /* NaN: missed, or skipped */
+    unsigned char tier1[PG_MAX_CONE_RAYS]; /* tier 1 done */
+    enum { N_SEED = 4 };
+    int seed[N_SEED]; /* the pending rays of smallest tier-0 lb, in increasing lb */
+    double bound = INFINITY;
+    int n_pend = 0, n_seed = 0;
+    for (int i = 0; i < n_rays; ++i) {
+        double D[3];
+        rough_ray(i, basis, i < n_interior + n_boundary_rough ? NULL : foot, interior,
+                  n_interior, boundary_rough, D);
+        val[i] = NAN;
+        double t = cylinder_hit(tube, q, D);
+        if (isnan(t)) {
+            continue; /* refine_hit keeps the NaN */
+        }
+        struct cone_ray *p = &ray[i];
+        double x[3] = {q[0] + t * D[0], q[1] + t * D[1], q[2] + t * D[2]};
+        radial(tube, x, &p->u, p->rv, &p->rho);
+        p->t = t;
+        p->dg = dot3(p->rv, D) / p->rho;
+        if (!(p->dg < -0.05)) { /* no step: the bark does not enter */
+            val[i] = newton_end(t, 0.0, p->dg);
+            if (val[i] < bound) {
+                bound = val[i];
+            }
+            continue;
+        }
+        p->r = tube[PG_R0] + tube[PG_DR0] * p->u; /* surface_radius's first line */
+        /* (the tier-0 upper bound, t + 6 mm/|dg| or so, would not help) */
+        p->lb = newton_end(t, p->rho - (p->r + A), p->dg);
+        if (!(fabs(p->u) <= PG_BARK_SANE) || !(p->rho <= PG_BARK_SANE)) {
+            p->lb = -INFINITY; /* straight to tier 2 */
+        }
+        pend[n_pend++] = i;
+        tier1[i] = 0;
+        int j = n_seed < N_SEED ? n_seed++ : N_SEED;
+        while (j > 0 && ray[seed[j - 1]].lb > p->lb) {
+            if (j < N_SEED) {
+                seed[j] = seed[j - 1];
+            }
+            --j;
+        }
+        if (j < N_SEED) {
+            seed[j] = i;
+        }
+    }
+    /* tier 1: the seeds, then the other pending rays in ray order */
+    for (int j = 0; j < n_seed + n_pend; ++j) {
+        int i = j < n_seed ? seed[j] : pend[j - n_seed];
+        struct cone_ray *p = &ray[i];
+        if (tier1[i] || p->lb > bound || p->lb == -INFINITY) {
+            continue;
+        }
+        tier1[i] = 1;
+        int st = bark_tier1(tube, &cb, p, bound);
+        if (st == 0) {
+            p->lb = INFINITY; /* larger than the minimum */
+        } else if (st == 1 && p->ub < bound) {
+            bound = p->ub;
+        }
+    }
+    /* tier 2 */
+    for (int j = 0; j < n_pend; ++j) {
+        struct cone_ray *p = &ray[pend[j]];
+        if (p->lb > bound) {
+            continue;
+        }
+        double v = newton_end(p->t, p->rho - surface_radius(tube, p->u, p->rv), p->dg);
+        val[pend[j]] = v;
+        if (v < bound) {
+            bound = v;
+        }
+    }
+    double best = NAN;
+    for (int i = 0; i < n_rays; ++i) {
+        if (!isnan(val[i]) && (isnan(best) || val[i] < best)) {
+            best = val[i];
+        }
+    }
+    return best;
+}
+
 #define PG_MAX_BOUNDARY 4096
 
 double pg_cone_range(const double *tube, const double *q, const double *b, const double *z,
@@ -192,24 +465,8 @@ double pg_cone_range(const double *tube, const double *q, const double *b, const
     double foot[3] = {-rv[0] / rho, -rv[1] / rho, -rv[2] / rho};
     int foot_in = dot3(foot, b) >= cos_half;
     if (rough) {
-        double best = NAN;
-        double D[3];
-        for (int i = 0; i < n_interior + n_boundary_rough + (foot_in ? 1 : 0); ++i) {
-            if (i < n_interior) {
-                ray_of(interior + 3 * i, basis, D);
-            } else if (i < n_interior + n_boundary_rough) {
-                ray_of(boundary_rough + 3 * (i - n_interior), basis, D);
-            } else {
-                D[0] = foot[0];
-                D[1] = foot[1];
-                D[2] = foot[2];
-            }
-            double t = ray_hit1(tube, q, D, 1);
-            if (!isnan(t) && (isnan(best) || t < best)) {
-                best = t;
-            }
-        }
-        return best;
+        return cone_rough_pruned(tube, q, basis, foot, foot_in, interior, n_interior,
+                                 boundary_rough, n_boundary_rough);
     }
     if (foot_in) {
         double gap = rho - surface_radius(tube, u, rv);
@@ -668,4 +925,25 @@ int pg_place_free(const double *base_pose, const double *free_pose, const double
         free_out[3 + i] *= 0.5;
     }
     return 0;
+}
+
+/* pg_cone_range evaluating the bark on every ray of the rough cone (cone_rough_all): the
+ * definition the pruned pg_cone_range must equal bit for bit (tests/test_plant_native.py). */
+double pg_cone_range_all(const double *tube, const double *q, const double *b, const double *z,
+                         const double *interior, int n_interior, const double *boundary_rough,
+                         int n_boundary_rough, const double *boundary, int n_boundary,
+                         double cos_half, int rough)
+{
+    if (!rough) {
+        return pg_cone_range(tube, q, b, z, interior, n_interior, boundary_rough,
+                             n_boundary_rough, boundary, n_boundary, cos_half, 0);
+    }
+    double basis[9] = {b[0], b[1], b[2], z[0], z[1], z[2], b[1] * z[2] - b[2] * z[1],
+                       b[2] * z[0] - b[0] * z[2], b[0] * z[1] - b[1] * z[0]};
+    double u, rv[3], rho;
+    radial(tube, q, &u, rv, &rho);
+    double foot[3] = {-rv[0] / rho, -rv[1] / rho, -rv[2] / rho};
+    int foot_in = dot3(foot, b) >= cos_half;
+    return cone_rough_all(tube, q, basis, foot, foot_in, interior, n_interior, boundary_rough,
+                          n_boundary_rough);
 }

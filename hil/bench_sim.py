@@ -1,8 +1,8 @@
 """Lock-step speed: the real-time factor of ``ringclimb sim`` and where each tick's wall time goes.
 
-``python -m hil.bench_sim [--out DIR] [--height MM] [--scenarios NAME ...]`` runs each scenario
-(climbs capped at ``--height``, default: the whole scenario) exactly as ``ringclimb sim`` does,
-trace and all, and writes/prints ``sim.json``::
+``python -m hil.bench_sim [--out DIR] [--height MM] [--scenarios NAME ...] [--no-pin]`` runs each
+scenario (climbs capped at ``--height``, default: the whole scenario) exactly as ``ringclimb sim``
+does, trace and all (``--no-pin``: as ``ringclimb sim --no-pin``), and writes/prints ``sim.json``::
 
     {"straight_tube": {"realtime_factor": ..., "us_per_tick": {"total": ..., "plant": ...}}}
 
@@ -31,14 +31,14 @@ from hil.scenario import load_scenario
 from hil.sim import DEFAULT_SCENARIO, Simulation
 
 
-def sim_figures(name: str, height_mm: float | None) -> dict[str, Any]:
+def sim_figures(name: str, height_mm: float | None, colocate: bool = True) -> dict[str, Any]:
     sc = load_scenario(name)
     if height_mm is not None:
         sc = sc.shortened(height_mm)
         sc = dataclasses.replace(sc, expect=dataclasses.replace(sc.expect,
                                                                 min_ascent_share=None))
     with tempfile.TemporaryDirectory() as tmp:
-        sim = Simulation(sc, Path(tmp), progress=False)
+        sim = Simulation(sc, Path(tmp), progress=False, colocate=colocate)
         result = sim.run()
     r = result.report
     ls = sim.lockstep
@@ -50,7 +50,7 @@ def sim_figures(name: str, height_mm: float | None) -> dict[str, Any]:
     per["total"] = round(total, 1)
     return {"realtime_factor": r["realtime_factor"], "sim_time_s": r["sim_time_s"],
             "wall_time_s": r["wall_time_s"], "ticks": ls.tick, "result": r["result"],
-            "us_per_tick": per}
+            "pinned": colocate, "us_per_tick": per}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,9 +58,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("build/bench"))
     ap.add_argument("--height", type=float, default=None, help="climb cap, mm")
     ap.add_argument("--scenarios", nargs="*", default=["straight_tube", DEFAULT_SCENARIO])
+    ap.add_argument("--no-pin", action="store_true",
+                    help="leave the processes to the scheduler (as `ringclimb sim --no-pin`)")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(message)s")
-    fig = {name: sim_figures(name, args.height) for name in args.scenarios}
+    fig = {name: sim_figures(name, args.height, colocate=not args.no_pin)
+           for name in args.scenarios}
     args.out.mkdir(parents=True, exist_ok=True)
     text = json.dumps(fig, indent=2)
     (args.out / "sim.json").write_text(text + "\n")

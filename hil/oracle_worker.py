@@ -92,6 +92,21 @@ class OracleWorker:
             child.close()
             self._conn = parent
 
+    def pin(self, cpus: set[int]) -> None:
+        """Keep the oracle process on ``cpus``, CPUs the run's loop does not use (Linux;
+        elsewhere, or when refused, it stays where it may run, under SCHED_IDLE). There it
+        takes nothing from the loop, so it runs under the normal policy: under SCHED_IDLE,
+        any other work on those CPUs would starve it, and the runner would wait on the full
+        pipe."""
+        if self._proc is None or not hasattr(os, "sched_setaffinity"):
+            return
+        try:
+            os.sched_setaffinity(self._proc.pid, cpus)
+        except OSError as exc:
+            log.debug("affinity %s for the oracle process refused (%s)", sorted(cpus), exc)
+            return
+        set_policy(self._proc.pid, "SCHED_OTHER")
+
     @property
     def in_process(self) -> bool:
         return self._conn is None

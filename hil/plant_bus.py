@@ -7,12 +7,17 @@ setpoints and enable, clamp drives); ``advance(dt)`` steps the plant with them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from hil.faults import FaultInjector
 from hil.plant import Plant
 from hil.simcodec import Codec
 from protocol.db import database
+
+_CACHE_MAX = 4096  # encoded payloads kept per frame (a bound; the cache starts over when full)
+_LEG_SET = tuple(f"Leg{i + 1}Set_10um" for i in range(6))
 
 
 class PlantBus:
@@ -24,13 +29,26 @@ class PlantBus:
         self.db = database()
         self._msgs = {m.name: m for m in self.db.messages}
         codec = Codec.of(self.db)
-        self._enc = {name: (m.frame_id, codec.by_name[name].encode) for name, m in
-                     self._msgs.items() if name.startswith("Sim")}
         # what apply() does with a node output: 0/1 the legs 1-3/4-6, 2/3 the clamp of ring A/B
         self._apply = {name: (0 if "123" in name else 1) for name in self._msgs
                        if name.startswith("SimLegSet")}
         self._apply |= {name: (2 if name.endswith("N1") else 3) for name in self._msgs
                         if name.startswith("SimClampOut")}
+        by_name = codec.by_name
+        legs = ("Leg{}Pos_10um", "TickLow", "EndStop", "DriveFault")
+
+        def packer(name: str, *signals: str) -> tuple[int, Callable[..., bytes]]:
+            return self._msgs[name].frame_id, by_name[name].packer(*signals)
+
+        self._legs = tuple(packer(f"SimLegPos{a}{a + 1}{a + 2}_N1",
+                                  *(legs[0].format(a + i) for i in range(3)), *legs[1:])
+                           for a in (1, 4))
+        self._ring_io = tuple(
+            ((*packer(f"SimClampIn_N{node}", "PadContact", "ClosedSw", "OpenSw", "TickLow"),
+              {}),
+             (*packer(f"SimUltrasonic_N{node}", "Us1_um", "Us2_um", "Us3_um", "Echo1", "Echo2",
+                      "Echo3"), {}))
+            for node in (1, 2))
         self.setpoints_10um: list[int | None] = [None] * 6
         self.legs_enabled = False
         self.release = [False, False]
@@ -40,34 +58,38 @@ class PlantBus:
     def inputs(self) -> list[tuple[int, bytes]]:
         o = self.out
         tick_low = o.tick & 0xFF
-        enc = self._enc
         pos = o.leg_pos_10um
         stop, fault = o.leg_end_stop, o.leg_drive_fault
-        fid, encode = enc["SimLegPos123_N1"]
-        frames = [(fid, encode({
-            "Leg1Pos_10um": int(pos[0]), "Leg2Pos_10um": int(pos[1]),
-            "Leg3Pos_10um": int(pos[2]), "TickLow": tick_low, "EndStop": stop & 7,
-            "DriveFault": fault & 7}))]
-        fid, encode = enc["SimLegPos456_N1"]
-        frames.append((fid, encode({
-            "Leg4Pos_10um": int(pos[3]), "Leg5Pos_10um": int(pos[4]),
-            "Leg6Pos_10um": int(pos[5]), "TickLow": tick_low, "EndStop": (stop >> 3) & 7,
-            "DriveFault": (fault >> 3) & 7})))
-        for r, node in ((0, 1), (1, 2)):
-            fid, encode = enc[f"SimClampIn_N{node}"]
-            frames.append((fid, encode({
-                "PadContact": o.pad_contact[r], "ClosedSw": int(o.closed_switch[r]),
-                "OpenSw": int(o.open_switch[r]), "TickLow": tick_low})))
-            fid, encode = enc[f"SimUltrasonic_N{node}"]
+        (fid1, pack1), (fid2, pack2) = self._legs
+        frames = [(fid1, pack1(int(pos[0]), int(pos[1]), int(pos[2]), tick_low, stop & 7,
+                               fault & 7)),
+                  (fid2, pack2(int(pos[3]), int(pos[4]), int(pos[5]), tick_low,
+                               (stop >> 3) & 7, (fault >> 3) & 7))]
+        faults = self.faults
+        for r in (0, 1):
+            # the clamp and ultrasonic payloads repeat (a reading only changes when it fires,
+            # the switches rarely): packed once per distinct content
+            (c_fid, c_pack, c_cache), (u_fid, u_pack, u_cache) = self._ring_io[r]
+            key = (o.pad_contact[r], int(o.closed_switch[r]), int(o.open_switch[r]), tick_low)
+            data = c_cache.get(key)
+            if data is None:
+                if len(c_cache) >= _CACHE_MAX:
+                    c_cache.clear()
+                data = c_cache[key] = c_pack(*key)
+            frames.append((c_fid, data))
             us, echo = o.us_um[r], o.us_echo[r]
-            if self.faults is not None:
-                us, echo = self.faults.sensor(self.plant.t_us / 1e6, r, [int(u) for u in us],
-                                              [bool(e) for e in echo])
+            if faults is not None:
+                us, echo = faults.sensor(self.plant.t_us / 1e6, r, [int(u) for u in us],
+                                         [bool(e) for e in echo])
             e0, e1, e2 = bool(echo[0]), bool(echo[1]), bool(echo[2])
-            frames.append((fid, encode({
-                "Us1_um": int(us[0]) if e0 else 0, "Us2_um": int(us[1]) if e1 else 0,
-                "Us3_um": int(us[2]) if e2 else 0,
-                "Echo1": int(e0), "Echo2": int(e1), "Echo3": int(e2)})))
+            key = (int(us[0]) if e0 else 0, int(us[1]) if e1 else 0,
+                   int(us[2]) if e2 else 0, int(e0), int(e1), int(e2))
+            data = u_cache.get(key)
+            if data is None:
+                if len(u_cache) >= _CACHE_MAX:
+                    u_cache.clear()
+                data = u_cache[key] = u_pack(*key)
+            frames.append((u_fid, data))
         return frames
 
     def apply(self, name: str, signals: dict[str, int]) -> None:
@@ -77,8 +99,8 @@ class PlantBus:
         if kind < 2:  # SimLegSet123 / SimLegSet456
             first = 3 * kind
             sp = self.setpoints_10um
-            for i in range(first, first + 3):
-                sp[i] = int(signals[f"Leg{i + 1}Set_10um"])
+            for i, key in zip(range(first, first + 3), _LEG_SET[first:first + 3], strict=True):
+                sp[i] = int(signals[key])
             self.legs_enabled = bool(signals["Enable"])
         else:  # SimClampOut_N1 / _N2
             self.release[kind - 2] = bool(signals["Release"])

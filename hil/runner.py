@@ -27,6 +27,7 @@ import logging
 import socket
 import struct
 import time
+from binascii import hexlify
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
@@ -40,7 +41,22 @@ log = logging.getLogger(__name__)
 SIM_TICK = 0x7E0
 STEP_DONE = {0x7E1: 1, 0x7E2: 2}
 _TICK_FMT = struct.Struct("<II")
-_ACCEPTED = (Verdict.OK, Verdict.INITIAL)
+_ACCEPTED = frozenset((Verdict.OK, Verdict.INITIAL))
+_FRAME_HEAD: dict[int, bytes] = {}  # frame id -> b"< frame ID " (ids up to 0x7FF)
+
+
+def frame_lines(frames: list[tuple[int, bytes]], stamp: bytes) -> list[bytes]:
+    """``< frame ID STAMP DATA >`` per frame (the socketcand rawmode form a node reads)."""
+    heads = _FRAME_HEAD
+    out = []
+    for fid, data in frames:
+        head = heads.get(fid)
+        if head is None:
+            head = b"< frame %03X " % fid
+            if 0 <= fid <= 0x7FF:
+                heads[fid] = head
+        out.append(b"%s%s %s >" % (head, stamp, hexlify(data).upper()))
+    return out
 
 
 def senders_by_id() -> dict[int, int]:
@@ -107,6 +123,7 @@ class SimBus:
         self._listener.listen(8)
         self.host = host
         self.peers: list[_Peer] = []
+        self._ordered = False  # the nodes accepted by accept() put in the order of their numbers
         #: fault injection (:class:`hil.faults.FaultInjector`): bus faults on the frames
         self.faults: Any = None
         #: wall time spent (s): writing batches, in the idle hook, waiting for the answers
@@ -122,6 +139,7 @@ class SimBus:
 
     def accept(self, n: int = 2, timeout_s: float = 10.0) -> None:
         deadline = time.monotonic() + timeout_s
+        self._ordered = False
         while len(self.peers) < n:
             left = deadline - time.monotonic()
             if left <= 0:
@@ -186,21 +204,21 @@ class SimBus:
                  idle: Callable[[], None] | None = None) -> list[list[tuple[int, bytes]]]:
         t0 = time.perf_counter()
         secs, usecs = divmod(t_us, 1_000_000)
-        stamp = f"{secs}.{usecs:06d}"
-        batch = "".join([f"< frame {fid:03X} {stamp} {data.hex().upper()} >"
-                         for fid, data in inputs]).encode()
+        stamp = b"%d.%06d" % (secs, usecs)
+        batch = b"".join(frame_lines(inputs, stamp))
         t_s = t_us / 1e6
         faults = self.faults
         sim_batch = b""
         if faults is not None:
-            sim_batch = "".join([f"< frame {fid:03X} {stamp} {data.hex().upper()} >"
-                                 for fid, data in inputs if 0x700 <= fid < 0x7F0]).encode()
+            sim_batch = b"".join(frame_lines([f for f in inputs if 0x700 <= f[0] < 0x7F0],
+                                             stamp))
         for peer in self.peers:
             if faults is not None and peer.node and faults.cut_off(t_s, peer.node):
                 peer.sock.sendall(sim_batch)  # cut off: its local I/O only
                 peer.relay = []
             elif peer.relay:
-                peer.sock.sendall(b"".join(peer.relay) + batch)
+                peer.relay.append(batch)
+                peer.sock.sendall(b"".join(peer.relay))
                 peer.relay = []
             else:
                 peer.sock.sendall(batch)
@@ -209,21 +227,30 @@ class SimBus:
             idle()  # work that needs no answer, while the nodes compute
         t2 = time.perf_counter()
         deadline = time.monotonic() + timeout_s
-        out = []
+        got = []
         for peer in self.peers:
             try:
-                frames = self._collect(peer, tick & 0xFFFFFFFF, deadline)
+                got.append((peer, self._collect(peer, tick & 0xFFFFFFFF, deadline)))
             except TimeoutError:
                 raise TimeoutError(f"tick {tick}: no step done from the node at "
                                    f"{peer.addr}") from None
+        if not self._ordered and all(p.node for p in self.peers):
+            # the nodes connect in whichever order they start up: from their first answers
+            # on, they are taken in the order of their numbers (a restarted node comes last),
+            # so that the fault injector draws for them in the same order in every run
+            got.sort(key=lambda pf: pf[0].node)
+            self.peers = [p for p, _ in got]
+            self._ordered = True
+        out = []
+        peers = self.peers
+        for peer, frames in got:
             if faults is not None and peer.node:
                 frames = faults.from_node(t_s, peer.node, frames)
             if frames:
-                line = [f"< frame {fid:03X} {stamp} {data.hex().upper()} >".encode()
-                        for fid, data in frames]
-                for other in self.peers:
+                lines = frame_lines(frames, stamp)
+                for other in peers:
                     if other is not peer:
-                        other.relay.extend(line)
+                        other.relay.extend(lines)
             out.append(frames)
         timing = self.timing
         timing["send"] += t1 - t0
@@ -234,33 +261,45 @@ class SimBus:
     def _collect(self, peer: _Peer, tick: int, deadline: float) -> list[tuple[int, bytes]]:
         frames: list[tuple[int, bytes]] = []
         done = False
+        parse = self._parse
         while True:
             buf = peer.buf
             if b">" in buf:
-                parts = buf.split(b">")
-                peer.buf = parts.pop()
-                for part in parts:
-                    words = part.split(None, 4)  # '<', 'send', ID, LEN, 'B0 B1 ..'
-                    try:
-                        if words[0] != b"<" or words[1] != b"send" or len(words[2]) > 3:
-                            raise ValueError(part)
-                        fid = int(words[2], 16)
-                        data = bytes.fromhex(words[4].decode()) if len(words) > 4 else b""
-                        if len(data) != int(words[3]) or fid > 0x7FF:
-                            raise ValueError(part)
-                    except (ValueError, IndexError, UnicodeDecodeError):
-                        peer.malformed += 1
-                        log.warning("bus: node at %s sent %r: dropped", peer.addr,
-                                    part[:80] + b">")
-                        continue
-                    frames.append((fid, data))
-                    if fid in STEP_DONE:
-                        peer.node = STEP_DONE[fid]
-                        if len(data) >= 4 and int.from_bytes(data[:4], "little") == tick:
-                            done = True
+                done = parse(peer, buf, tick, frames) or done
             if done:
                 return frames
             peer.recv(deadline)
+
+    @staticmethod
+    def _parse(peer: _Peer, buf: bytes, tick: int, frames: list[tuple[int, bytes]]) -> bool:
+        """Every complete element of ``buf`` (a frame appended to ``frames``, anything
+        malformed counted and dropped; the rest kept in ``peer.buf``); whether a step done
+        frame for ``tick`` was among them."""
+        done = False
+        parts = buf.split(b">")
+        peer.buf = parts.pop()
+        fromhex = bytes.fromhex
+        append = frames.append
+        for part in parts:
+            words = part.split(None, 4)  # '<', 'send', ID, LEN, 'B0 B1 ..'
+            try:
+                if words[0] != b"<" or words[1] != b"send" or len(words[2]) > 3:
+                    raise ValueError(part)
+                fid = int(words[2], 16)
+                data = fromhex(words[4].decode()) if len(words) > 4 else b""
+                if len(data) != int(words[3]) or fid > 0x7FF:
+                    raise ValueError(part)
+            except (ValueError, IndexError, UnicodeDecodeError):
+                peer.malformed += 1
+                log.warning("bus: node at %s sent %r: dropped", peer.addr,
+                            part[:80] + b">")
+                continue
+            append((fid, data))
+            if fid in STEP_DONE:
+                peer.node = STEP_DONE[fid]
+                if len(data) >= 4 and int.from_bytes(data[:4], "little") == tick:
+                    done = True
+        return done
 
     def close(self) -> None:
         for peer in self.peers:
@@ -301,10 +340,10 @@ class LockStep:
         self.tick = 0
         self.rejected_inputs = 0
         self.on_frame = on_frame
-        self._trace = trace_path.open("w") if trace_path else None
+        self._trace = trace_path.open("wb") if trace_path else None
         self._names = {m.frame_id: m.name for m in self.db.messages}
         self._sender = senders_by_id()
-        self._hexid = {fid: f"{fid:03X}#" for fid in self._names}
+        self._trace_id = {fid: b"%03X#" % fid for fid in self._names}
         self.host_tx = E2ESender(self.db)
         self._host_queue: list[tuple[int, bytes]] = []
         self._trace_due: tuple[int, list[tuple[int, bytes]]] | None = None
@@ -328,10 +367,10 @@ class LockStep:
         if self._trace is None:
             return
         secs, usecs = divmod(t_us, 1_000_000)
-        head = f"({secs}.{usecs:06d}) vcan0 "
-        hexid = self._hexid
-        self._trace.write("".join([
-            f"{head}{hexid.get(fid) or f'{fid:03X}#'}{data.hex().upper()}\n"
+        head = b"(%d.%06d) vcan0 " % (secs, usecs)
+        ids = self._trace_id
+        self._trace.write(b"".join([
+            b"%s%s%s\n" % (head, ids.get(fid) or b"%03X#" % fid, hexlify(data).upper())
             for fid, data in frames]))
 
     def step(self, timeout_s: float = 5.0) -> None:
@@ -340,31 +379,40 @@ class LockStep:
         t_us = tick * self.period_us
         t0 = time.perf_counter()
         host = self._host_queue
-        self._host_queue = []
-        if self.bus.faults is not None and host:
-            host = self.bus.faults.from_node(t_us / 1e6, 0, host)
-        inputs = host + self.plant.inputs()
-        inputs.append((SIM_TICK, _TICK_FMT.pack(tick & 0xFFFFFFFF, t_us & 0xFFFFFFFF)))
+        if host:
+            self._host_queue = []
+            if self.bus.faults is not None:
+                host = self.bus.faults.from_node(t_us / 1e6, 0, host)
+            inputs = host + self.plant.inputs()
+        else:
+            inputs = self.plant.inputs()
+        tick32 = tick & 0xFFFFFFFF
+        inputs.append((SIM_TICK, _TICK_FMT.pack(tick32, t_us & 0xFFFFFFFF)))
         t1 = time.perf_counter()
         got = self.bus.exchange(inputs, t_us, tick, timeout_s, self._idle)
         t2 = time.perf_counter()
-        per_node: dict[int, list[tuple[int, bytes]]] = {1: [], 2: []}
+        node1: list[tuple[int, bytes]] = []
+        node2: list[tuple[int, bytes]] = []
         sender = self._sender
         for received in got:
-            for fid, data in received:
+            for frame in received:
+                fid = frame[0]
                 n = STEP_DONE.get(fid)
                 if n is not None:
-                    if len(data) >= 4 and int.from_bytes(data[:4], "little") != tick & 0xFFFFFFFF:
+                    data = frame[1]
+                    if len(data) >= 4 and int.from_bytes(data[:4], "little") != tick32:
                         continue  # a late answer to an earlier tick (after a restart)
-                    per_node[n].append((fid, data))
-                    continue
-                n = sender.get(fid, 0)
-                if n in per_node:
-                    per_node[n].append((fid, data))
-        frames = per_node[1] + per_node[2]
+                else:
+                    n = sender.get(fid, 0)
+                if n == 1:
+                    node1.append(frame)
+                elif n == 2:
+                    node2.append(frame)
+        frames = node1 + node2
         self._trace_due = (t_us, inputs + frames)  # written while the nodes compute the next
         names = self._names
         t_s = t_us / 1e6
+        on_frame = self.on_frame
         for fid, data in frames:
             name = names.get(fid)
             if name is None:
@@ -374,8 +422,8 @@ class LockStep:
                     self.rejected_inputs += 1
                     continue
                 self.plant.apply(name, self.codec.decode(fid, data))
-            if self.on_frame is not None:
-                self.on_frame(fid, data, t_s)
+            if on_frame is not None:
+                on_frame(fid, data, t_s)
         t3 = time.perf_counter()
         self.plant.advance(self.period_us / 1e6)
         timing = self._timing

@@ -91,6 +91,35 @@ def firmware_params(sc: Scenario) -> dict[str, int]:
     return out
 
 
+def placement() -> tuple[set[int], set[int]] | None:
+    """Where a lock-step run's processes go: (the runner and both nodes, the oracle process).
+
+    The loop hands control back and forth between the runner and the nodes every tick; a
+    wake-up on another CPU costs far more than the work it hands over, so the three share one
+    CPU (the lowest this process may use), and the oracle process, which the loop never waits
+    for, takes the others (:meth:`hil.oracle_worker.OracleWorker.pin`). None when this
+    process may use only one CPU (or the platform cannot pin)."""
+    if not hasattr(os, "sched_getaffinity"):
+        return None
+    allowed = os.sched_getaffinity(0)
+    if len(allowed) < 2:
+        return None
+    loop = min(allowed)
+    return {loop}, allowed - {loop}
+
+
+def set_affinity(pid: int, cpus: set[int]) -> set[int] | None:
+    """Pin ``pid`` (0: the calling thread) to ``cpus``; its affinity before, or None when refused
+    (it stays as it was)."""
+    try:
+        before = os.sched_getaffinity(pid)
+        os.sched_setaffinity(pid, cpus)
+    except OSError as exc:
+        log.debug("affinity %s for pid %d refused (%s)", sorted(cpus), pid, exc)
+        return None
+    return before
+
+
 @dataclass
 class Record:
     t_s: float
@@ -113,8 +142,11 @@ class Simulation:
     oracles."""
 
     def __init__(self, scenario: Scenario, out: Path | None, realtime: bool = False,
-                 progress: bool = True, auto_resume: bool = False) -> None:
+                 progress: bool = True, auto_resume: bool = False, colocate: bool = True) -> None:
         self.sc = scenario
+        #: run the runner and both nodes on one CPU and the oracle process on the others
+        #: (:func:`placement`); off: wherever the scheduler puts them
+        self.colocate = colocate
         self.out = out
         self.realtime = realtime
         self.progress = progress
@@ -137,21 +169,36 @@ class Simulation:
         # the oracle sets are checked in batches by a second process (hil.oracle_worker),
         # started before the bus and the nodes so that it holds none of their descriptors
         self._oracle_worker = OracleWorker(self.sc.robot, database())
+        place = placement() if self.colocate else None
+        saved = None
+        if place is not None:
+            loop_cpus, oracle_cpus = place
+            saved = set_affinity(0, loop_cpus)  # the nodes started from here inherit it
+            if saved is not None:
+                self._oracle_worker.pin(oracle_cpus)
+        try:
+            return self._run_nodes(fw, params, t_wall0)
+        finally:
+            self._oracle_worker.close()  # after finish(): nothing left to stop
+            if saved is not None:
+                set_affinity(0, saved)
+
+    def _run_nodes(self, fw: Path, params: dict[str, int], t_wall0: float) -> SimResult:
         bus = SimBus("127.0.0.1", 0, "vcan0")
         spec = f"socketcand:127.0.0.1:{bus.port}:vcan0"
         procs = self._procs = {}
         consoles: dict[int, str] = {}
         self._node_cmd = {n: [str(fw), "--node", str(n), "--can", spec, "--console", "pty",
                               "--clock", "sim"] for n in (1, 2)}
-        for n in (1, 2):
-            p = subprocess.Popen(self._node_cmd[n], stdout=subprocess.PIPE, text=True)
-            assert p.stdout is not None
-            consoles[n] = p.stdout.readline().strip().split(": ", 1)[-1]
-            procs[n] = p
-        if self.realtime:
-            for n, path in consoles.items():
-                print(f"node {n} console: {path}", flush=True)
         try:
+            for n in (1, 2):
+                p = subprocess.Popen(self._node_cmd[n], stdout=subprocess.PIPE, text=True)
+                procs[n] = p
+                assert p.stdout is not None
+                consoles[n] = p.stdout.readline().strip().split(": ", 1)[-1]
+            if self.realtime:
+                for n, path in consoles.items():
+                    print(f"node {n} console: {path}", flush=True)
             bus.accept(2, timeout_s=10.0)
             return self._run(bus, consoles, params, t_wall0)
         finally:
@@ -163,7 +210,6 @@ class Simulation:
                 except subprocess.TimeoutExpired:
                     p.kill()
             bus.close()
-            self._oracle_worker.close()  # after finish(): nothing left to stop
 
     def _run(self, simbus: SimBus, consoles: dict[int, str], params: dict[str, int],
              t_wall0: float) -> SimResult:
@@ -267,6 +313,7 @@ class Simulation:
         cycles = 0
         start = bus.start
         cycle_s: list[float] = [start.s_m[0]]
+        target_mm = sc.target_height_mm  # the scenario's: fixed for the run
         try:
             while ls.time_s < sc.timeout_s:
                 t = ls.time_s
@@ -278,7 +325,7 @@ class Simulation:
                 # recovered from, or while the robot is short of its target after a climb
                 recovering = (self.auto_resume and injector is not None and climbed
                               and self.resumes < MAX_RESUMES)
-                short = sc.target_height_mm - self.reached_mm > 30.0
+                short = target_mm - self.reached_mm > 30.0
                 hold_queue = recovering and bool(queue) and queue[0].command not in (
                     "resume", "climb") and (state["node1"] == NodeState.FAULT
                                             or (short and settled and not active))
@@ -348,14 +395,14 @@ class Simulation:
                 halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
                 if plant.fallen:
                     break
-                short = sc.target_height_mm - self.reached_mm > 30.0
+                short = target_mm - self.reached_mm > 30.0
                 if (recovering and settled and not halted and not active and short
                         and injector is not None and not injector.any_active(t)
                         and not any(c.command == "climb" for c in queue)):
                     # the job ended short of its target without a fault (a node restarted and
                     # forgot it): climb the rest
                     self.resumes += 1
-                    left = sc.target_height_mm - self.reached_mm
+                    left = target_mm - self.reached_mm
                     queue = [Command(command="climb", mm=round(left, 1), at_s=0.5,
                                      after="previous_done"), *queue]
                     last_done_t = t
@@ -364,7 +411,7 @@ class Simulation:
                         and not (injector is not None and injector.any_active(t))
                         and not any(c.command == "resume" for c in queue)):
                     self.resumes += 1
-                    left = sc.target_height_mm - self.reached_mm
+                    left = target_mm - self.reached_mm
                     again = [Command(command="resume", at_s=0.5, after="previous_done")]
                     if left > 30.0:
                         again.append(Command(command="climb", mm=round(left, 1), at_s=1.0,
@@ -605,7 +652,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        result = Simulation(sc, out, realtime=args.realtime).run()
+        result = Simulation(sc, out, realtime=args.realtime, colocate=not args.no_pin).run()
     except (OSError, TimeoutError, ConnectionError) as exc:
         print(f"ringclimb sim: {exc}", file=sys.stderr)
         return 3
@@ -627,4 +674,7 @@ def register(sub: Any) -> None:
                    help="cap every climb/descend at this many mm (quick runs)")
     p.add_argument("--realtime", action="store_true",
                    help="run at wall-clock speed and print the consoles' pty paths")
+    p.add_argument("--no-pin", action="store_true",
+                   help="leave the runner, the nodes and the oracle process to the scheduler "
+                   "(default: the runner and the nodes share one CPU, the oracles the others)")
     p.set_defaults(func=run)

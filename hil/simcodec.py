@@ -99,20 +99,39 @@ class MessageCodec:
         fn: Callable[[bytes], dict[str, int]] = env["decode"]
         return fn
 
-    def _compile_encoder(self) -> Callable[[dict[str, int]], bytes]:
-        # Non-multiplexed: the range checks and the packing unrolled into one function.
-        lines = ["def encode(values):", "    x = 0"]
-        for i, s in enumerate(self._common):
-            lines += [f"    v{i} = values[{s.name!r}]",
-                      f"    if not {s.lo} <= v{i} <= {s.hi}:",
+    def _compile_encoder(self, order: tuple[str, ...] | None = None
+                         ) -> Callable[..., bytes]:
+        # Non-multiplexed: the range checks and the packing unrolled into one function (of a
+        # dict of values, or with ``order``: of the values as arguments in that order).
+        by_name = {s.name: s for s in self._common}
+        sigs = self._common if order is None else tuple(by_name[n] for n in order)
+        if order is None:
+            lines = ["def encode(values):", "    x = 0"]
+        else:
+            lines = [f"def encode({', '.join(f'v{i}' for i in range(len(sigs)))}):", "    x = 0"]
+        for i, s in enumerate(sigs):
+            if order is None:
+                lines.append(f"    v{i} = values[{s.name!r}]")
+            lines += [f"    if not {s.lo} <= v{i} <= {s.hi}:",
                       f"        raise ValueError(f'{self.name}.{s.name} = {{v{i}}} outside "
                       f"{s.lo}..{s.hi}')",
                       f"    x |= (int(v{i}) & {s.mask:#x}) << {s.start}"]
         lines.append(f"    return x.to_bytes({self.length}, 'little')")
         env: dict[str, Any] = {}
         exec(compile("\n".join(lines) + "\n", f"<codec {self.name}>", "exec"), env)  # noqa: S102
-        fn: Callable[[dict[str, int]], bytes] = env["encode"]
+        fn: Callable[..., bytes] = env["encode"]
         return fn
+
+    def packer(self, *names: str) -> Callable[..., bytes]:
+        """``encode`` with the signal values as arguments, in the order of ``names`` (every
+        signal of a message without multiplexing): the same payload and the same errors,
+        without building a dict per frame."""
+        if self.mux is not None:
+            raise ValueError(f"{self.name}: multiplexed, no packer")
+        if sorted(names) != sorted(s.name for s in self._common):
+            raise ValueError(f"{self.name}: signals {sorted(s.name for s in self._common)}, "
+                             f"got {list(names)}")
+        return self._compile_encoder(names)
 
     @staticmethod
     def _value(x: int, s: _Sig) -> int:

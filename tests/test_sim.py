@@ -18,9 +18,9 @@ from hil.core import ROOT
 from hil.scenario import list_scenarios
 
 
-def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int) -> dict:
-    """Run `ringclimb sim SCENARIO --height H --out OUT`; return its report (exit code checked
-    against the report's verdict)."""
+def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int, *extra: str) -> dict:
+    """Run `ringclimb sim SCENARIO --height H --out OUT [EXTRA..]`; return its report (exit code
+    checked against the report's verdict)."""
     env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
     proc = subprocess.run(
         [
@@ -33,6 +33,7 @@ def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int) -> dict:
             str(height_mm),
             "--out",
             str(out),
+            *extra,
         ],
         capture_output=True,
         text=True,
@@ -93,6 +94,41 @@ def _run(ringfw: Path, monkeypatch: pytest.MonkeyPatch, *commands: tuple) -> dic
         sc, commands=tuple(Command(command=c, mm=mm, at_s=at) for at, c, mm in commands)
     )
     return Simulation(sc, None, progress=False).run().report
+
+
+def test_placement_uses_only_the_allowed_cpus(monkeypatch: pytest.MonkeyPatch) -> None:
+    from hil import sim
+
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {3, 5, 6}, raising=False)
+    assert sim.placement() == ({3}, {5, 6})
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {4}, raising=False)
+    assert sim.placement() is None
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_getaffinity"), reason="no CPU affinity here")
+def test_a_pinned_run_leaves_the_callers_affinity_as_it_was(
+    ringfw: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    before = os.sched_getaffinity(0)
+    seen: list[set[int]] = []
+    import hil.sim
+
+    run = hil.sim.Simulation._run
+
+    def spy(self: hil.sim.Simulation, *args: object) -> object:
+        seen.append(os.sched_getaffinity(0))
+        seen.extend(os.sched_getaffinity(p.pid) for p in self._procs.values())
+        return run(self, *args)
+
+    monkeypatch.setattr(hil.sim.Simulation, "_run", spy)
+    r = _run(ringfw, monkeypatch, (0.5, "climb", 10.0))
+    assert r["reached_height_mm"] >= 5.0
+    assert os.sched_getaffinity(0) == before
+    place = hil.sim.placement()
+    if place is None:
+        assert seen == [before] * 3
+    else:
+        assert seen == [place[0]] * 3  # the runner and both nodes, on one of the allowed CPUs
 
 
 def test_stop_mid_phase_finishes_the_interval_and_clamps(
@@ -156,9 +192,10 @@ def recheck_oracles(trace: Path, scenario: str):
 
 
 def test_same_scenario_and_seed_give_a_byte_identical_trace(tmp_path: Path, ringfw: Path) -> None:
+    """Also whether the processes are pinned to CPUs or left to the scheduler."""
     traces = []
-    for k in range(2):
-        sim_cli(ringfw, tmp_path / f"run{k}", "straight_tube", 60)
+    for k, extra in enumerate(((), ("--no-pin",))):
+        sim_cli(ringfw, tmp_path / f"run{k}", "straight_tube", 60, *extra)
         traces.append((tmp_path / f"run{k}" / "trace.log").read_bytes())
     assert len(traces[0]) > 10_000
     assert traces[0] == traces[1]

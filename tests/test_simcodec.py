@@ -65,6 +65,26 @@ def test_encode_matches_cantools_and_refuses_out_of_range_values() -> None:
         c.encode(sig.name, ok | {"EndStop": -1})
 
 
+def test_packer_gives_the_payload_and_the_errors_of_encode() -> None:
+    c = Codec(DB)
+    rnd = random.Random(6)
+    for msg in DB.messages:
+        if msg.name not in c.by_name or any(s.is_multiplexer for s in msg.signals):
+            continue
+        names = [s.name for s in msg.signals]
+        rnd.shuffle(names)
+        pack = c.by_name[msg.name].packer(*names)
+        for _ in range(20):
+            values = {s.name: rnd.randint(int(s.minimum), int(s.maximum)) for s in msg.signals}
+            assert pack(*(values[n] for n in names)) == c.encode(msg.name, values), msg.name
+    legs = c.by_name["SimLegPos123_N1"].packer("Leg1Pos_10um", "Leg2Pos_10um", "Leg3Pos_10um",
+                                               "TickLow", "EndStop", "DriveFault")
+    with pytest.raises(ValueError, match="Leg2Pos_10um = 65536 outside 0..65535"):
+        legs(1, 65536, 3, 4, 0, 0)
+    with pytest.raises(ValueError, match="signals"):
+        c.by_name["SimLegPos123_N1"].packer("Leg1Pos_10um", "TickLow")
+
+
 def test_crc8_and_e2e_receiver_give_the_reference_verdicts() -> None:
     assert crc8_autosar(b"123456789") == CRC8_CHECK
     rnd = random.Random(5)

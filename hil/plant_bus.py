@@ -3,6 +3,12 @@
 ``inputs()`` encodes the plant's latest outputs as the sim I/O frames the nodes read (measured
 legs, clamp inputs, ultrasonic readings); ``apply()`` takes the nodes' decoded outputs (leg
 setpoints and enable, clamp drives); ``advance(dt)`` steps the plant with them.
+
+A plant in fast mode (the whole step compiled, :meth:`hil.plant.Plant.step_frames`) without
+fault injection is stepped and encoded in C: ``advance`` gets the packed frames of the new
+state with the step, and ``inputs`` only cuts them up. With faults (which act on the readings
+and setpoints between the plant and the frames) or a Python plant, the frames are packed here
+from the plant's outputs. Both give the same bytes (``tests/test_plant_native.py``).
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ import numpy as np
 
 from hil.faults import FaultInjector
 from hil.plant import Plant
+from hil.plant.plant import PlantOutputs
 from hil.simcodec import Codec
 from protocol.db import database
 
@@ -52,11 +59,24 @@ class PlantBus:
         self.setpoints_10um: list[int | None] = [None] * 6
         self.legs_enabled = False
         self.release = [False, False]
-        self.out = plant.outputs()
+        self.out: PlantOutputs | None = plant.outputs()
         self.start = plant.truth()
+        #: the compiled path (module docstring): the packed frames of the last step, or None
+        self._raw = plant._fast is not None and faults is None
+        self._packed: bytes | None = None
+        self._fids = tuple(self._msgs[n].frame_id for n in (
+            "SimLegPos123_N1", "SimLegPos456_N1", "SimClampIn_N1", "SimUltrasonic_N1",
+            "SimClampIn_N2", "SimUltrasonic_N2"))
+
+    def _frames_of(self, b: bytes) -> list[tuple[int, bytes]]:
+        f = self._fids
+        return [(f[0], b[0:8]), (f[1], b[8:16]), (f[2], b[16:18]), (f[3], b[18:26]),
+                (f[4], b[26:28]), (f[5], b[28:36])]
 
     def inputs(self) -> list[tuple[int, bytes]]:
-        o = self.out
+        if self._packed is not None:
+            return self._frames_of(self._packed)
+        o = self.out if self.out is not None else self.plant.outputs()
         tick_low = o.tick & 0xFF
         pos = o.leg_pos_10um
         stop, fault = o.leg_end_stop, o.leg_drive_fault
@@ -106,6 +126,13 @@ class PlantBus:
             self.release[kind - 2] = bool(signals["Release"])
 
     def advance(self, dt_s: float) -> None:
+        if self._raw and not self.unpowered:
+            sp10 = self.setpoints_10um
+            self._packed = self.plant.step_frames(
+                int(round(dt_s * 1e6)), None if None in sp10 else sp10,  # type: ignore[arg-type]
+                self.release[0], self.release[1], self.legs_enabled)
+            self.out = None  # the outputs are built only when asked for (inputs() without
+            return  # packed frames, plant.outputs())
         sp = None
         if all(v is not None for v in self.setpoints_10um):
             sp = np.array(self.setpoints_10um, dtype=np.float64) * 1e-5

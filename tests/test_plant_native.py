@@ -195,6 +195,46 @@ def test_the_compiled_step_is_the_kernel_by_kernel_step_bit_for_bit(
     assert any(o.pad_contact[1] == 0 and o.closed_switch[1] for o in outs[1])
 
 
+@pytest.mark.parametrize("scenario", ["palm_trunk", "bend_30deg"])
+def test_the_compiled_frames_are_the_python_packers_frames(scenario: str,
+                                                           nat: native.Native) -> None:
+    """PlantBus on the compiled path (step and frames in C) against the same plant stepped by
+    step_us and packed from its outputs in Python: the same bytes on the bus at every tick."""
+    from hil.plant_bus import PlantBus
+
+    sc = load_scenario(scenario)
+    buses = [PlantBus(Plant(sc.structure, sc.plant_config(), seed=9)) for _ in range(2)]
+    buses[1]._raw = False
+    assert buses[0]._raw and buses[0].plant._fast is not None
+    rng = np.random.default_rng(8)
+    for phase in range(4):
+        free = 1 - phase % 2
+        p, R = buses[0].plant.truth().b_in_a
+        dz = 0.04 if free == 1 else -0.04
+        target = ik(buses[0].plant.robot, p + np.array([*rng.uniform(-0.003, 0.003, 2), dz]),
+                    R @ euler_zyx_deg(*rng.uniform(-1.0, 1.0, 3)))
+        here = buses[0].plant.legs.position_m.copy()
+        for t in range(200):
+            legs = target if t >= 75 else here
+            for bus in buses:
+                bus.setpoints_10um = [int(round(x * 1e5)) for x in legs] if t >= 5 or phase \
+                    else [None] * 6
+                bus.release = [free == 0 and 40 <= t < 160, free == 1 and 40 <= t < 160]
+                bus.legs_enabled = t % 50 != 7
+                bus.advance(0.02)
+                bus.idle()
+            a, b = buses[0].inputs(), buses[1].inputs()
+            assert a == b, (phase, t)
+            assert buses[0]._packed is not None
+    mon = [bus.plant.monitor for bus in buses]
+    assert mon[0].ticks == mon[1].ticks == 800
+    assert [v.kind for v in mon[0].violations] == [v.kind for v in mon[1].violations]
+    assert buses[0].plant.outputs() == buses[1].plant.outputs()
+    end = buses[0].plant.truth()
+    assert np.array_equal(end.p, buses[1].plant.truth().p)
+    assert np.linalg.norm(end.p[1] - buses[0].start.p[1]) > 0.07  # it climbed
+
+
 def test_the_python_reference_runs_when_asked(nat: native.Native) -> None:
     sc = load_scenario("straight_tube")
     plant = Plant(sc.structure, dataclasses.replace(sc.plant_config(), native=False))

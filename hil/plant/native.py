@@ -105,6 +105,11 @@ class Native:
         lib.pg_plant_finish.restype = None
         lib.pg_plant_refresh.argtypes = [_P, _P]
         lib.pg_plant_refresh.restype = None
+        _L = ct.c_int64
+        lib.pg_plant_step_10um.argtypes = [_P, _P, _L, _I, _L, _L, _L, _L, _L, _L, _I, _I, _I]
+        lib.pg_plant_step_10um.restype = _I
+        lib.pg_plant_frames.argtypes = [_P, _P, _I]
+        lib.pg_plant_frames.restype = _I
         self.lib = lib
 
     # ---- local tubes ---------------------------------------------------------------------------
@@ -376,12 +381,15 @@ class StepState:
         self.noise = np.zeros(0)
         self.setpoints = np.zeros(6)
         self.sp_addr = _addr(self.setpoints)
+        self.frames = np.zeros(64, dtype=np.uint8)  # pg_plant_frames' output
+        self.frames_addr = _addr(self.frames)
         # filled by the plant (hil.plant.plant.Plant._fast_state): the per-step constants
         self.period_us = 1
         self.noisy = False
         self.o_noise_n = self.o_noise_i = 0
         self.o_step: tuple[int, ...] = ()
         self.o_out: tuple[int, ...] = ()
+        self.sp_view = self.setpoints
 
     def set_noise(self, noise: FloatArray) -> None:
         """A new noise buffer (σ-scaled draws, consumed in order from the start)."""

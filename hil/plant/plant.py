@@ -278,12 +278,13 @@ class Plant:
                     f"{cfg.clamps.pad_reach_mm:g} mm)")
             if not self._gap(r) > 0.0:
                 raise ValueError(f"ring {'AB'[r]} touches the structure at the start")
-        self._last_events = self._fire(-1, 0)
+        self._last_events: tuple[SensorEvent, ...] | None = self._fire(-1, 0)
         #: the whole step in one compiled call (hil/plant/native/plantstep.c), when the plant
         #: runs on the compiled kernels anyway and no leg fault hook is set; the Python below
         #: stays the definition (tests/test_plant_native.py compares the two bit for bit)
         self._fast: StepState | None = None
         self._fast_stale = False
+        self._last_n_ev = 0
         if cfg.native_step and self._k is not None and self._k_solvers is not None \
                 and fault_hook is None and all(
                 self._k.tube_addr(g.tube) is not None for g in self._rings) \
@@ -357,6 +358,8 @@ class Plant:
                      i["KIN_STATUS"], i["FELL_NOW"], i["N_EV"])
         st.o_out = (i["US_UM"], i["US_ECHO"], i["US_T"], i["FULL_US"], i["TRAVEL"], i["LEG10"],
                     i["STOP_MASK"], i["CONTACT"], i["UPDATED"])
+        st.sp_view = D[d["LEG_SP"]:d["LEG_SP"] + 6]  # the setpoints of step_frames' steps
+        self._last_n_ev = 0
         return st
 
     def _draw_noise(self, n: int) -> FloatArray:
@@ -480,21 +483,10 @@ class Plant:
         ca.travel_us, cb.travel_us = iv[o_travel], iv[o_travel + 1]
         ca.release, cb.release = rel_a, rel_b
         self.fk_iterations = iv[o_fk]
-        status = iv[o_kin]
         self._kin_error = ""
-        if status:
-            reason = plant_native.FK_REASONS[status]
-            if status == 2:
-                reason = f"no convergence (residual {float(st.D[st.d['FK_RES']]):.3g} m)"
-            self._kin_error = reason
-            log.debug("t = %.3f s: forward kinematics failed (%s): leg step undone",
-                      t1 * 1e-6, reason)
-        if iv[o_fell]:
-            log.error("t = %.3f s: no ring holds: the robot falls", t1 * 1e-6)
-        n_ev = iv[o_nev]
-        events: tuple[SensorEvent, ...] = tuple([
-            SensorEvent(int(e[0]), int(e[1]), int(e[2]), int(e[3]), bool(e[4]), e[5])
-            for e in st.events[:n_ev].tolist()]) if n_ev else ()
+        if iv[o_kin] or iv[o_fell]:
+            self._fast_notes(st, iv[o_kin], iv[o_fell] != 0, t1)
+        events = self._fast_events(st, iv[o_nev])
         self._last_events = events
         new: tuple[Violation, ...] = ()
         if self.config.check_invariants:
@@ -502,6 +494,78 @@ class Plant:
             if not defer_invariants:
                 new = self.check_invariants_now()
         return self._fast_outputs(st, events, new, iv)
+
+    @staticmethod
+    def _fast_events(st: StepState, n_ev: int) -> tuple[SensorEvent, ...]:
+        return tuple([SensorEvent(int(e[0]), int(e[1]), int(e[2]), int(e[3]), bool(e[4]), e[5])
+                      for e in st.events[:n_ev].tolist()]) if n_ev else ()
+
+    def step_frames(self, dt_us: int, setpoints_10um: Sequence[int] | None,
+                    release_a: bool, release_b: bool, legs_enabled: bool) -> bytes | None:
+        """One period of a plant in fast mode, as the lock-step runner drives it: the leg
+        setpoints as the SimLegSet frames carry them (10 µm; the same float64 conversion as
+        :class:`hil.plant_bus.PlantBus`), the invariant check deferred (:meth:`step_us`), and
+        the sim I/O frames of the new state returned packed (:func:`pg_plant_frames`: 36
+        bytes), or None when a value does not fit its frame (then encode :meth:`outputs`,
+        whose packer says which). The outputs and events are built only when asked for."""
+        st = self._fast
+        if st is None:
+            raise RuntimeError("step_frames needs the compiled step (a native plant)")
+        if dt_us <= 0:
+            raise ValueError(f"dt must be positive, got {dt_us} µs")
+        self.check_invariants_now()
+        N = st.I
+        lib = st.lib
+        due = 2 * (dt_us * 3 // st.period_us + 2)
+        if due > st.events.shape[0] or (st.noisy and int(N[st.o_noise_n] - N[st.o_noise_i])
+                                        < due):
+            sp = None if setpoints_10um is None else \
+                np.array(setpoints_10um, dtype=np.float64) * 1e-5
+            self._step_fast(st, dt_us, sp, (release_a, release_b), legs_enabled, True)
+        else:
+            self._fast_stale = True
+            if setpoints_10um is None:
+                self.legs.setpoint_m = None
+                rc = lib.pg_plant_step_10um(st.D_addr, st.I_addr, dt_us, 0, 0, 0, 0, 0, 0, 0,
+                                            release_a, release_b, legs_enabled)
+            else:
+                self.legs.setpoint_m = st.sp_view
+                s1, s2, s3, s4, s5, s6 = setpoints_10um
+                rc = lib.pg_plant_step_10um(st.D_addr, st.I_addr, dt_us, 1, s1, s2, s3, s4, s5,
+                                            s6, release_a, release_b, legs_enabled)
+            if rc == 1:
+                self._fast_anchor(st)
+                lib.pg_plant_finish(st.D_addr, st.I_addr)
+            iv = N.tolist()
+            (o_t, o_tick, o_fallen, o_travel, o_fk, o_kin, o_fell, o_nev) = st.o_step
+            t1 = iv[o_t]
+            self.t_us, self.tick = t1, iv[o_tick]
+            self.fallen = iv[o_fallen] != 0
+            self._legs_enabled = legs_enabled
+            ca, cb = self.clamps
+            ca.travel_us, cb.travel_us = iv[o_travel], iv[o_travel + 1]
+            ca.release, cb.release = release_a, release_b
+            self.fk_iterations = iv[o_fk]
+            self._kin_error = ""
+            if iv[o_kin] or iv[o_fell]:
+                self._fast_notes(st, iv[o_kin], iv[o_fell] != 0, t1)
+            self._last_events = None  # built from st.events when asked (outputs())
+            self._last_n_ev = iv[o_nev]
+            if self.config.check_invariants:
+                self._invariants_due = True
+        n = lib.pg_plant_frames(st.I_addr, st.frames_addr, 64)
+        return st.frames[:n].tobytes() if n > 0 else None
+
+    def _fast_notes(self, st: StepState, status: int, fell: bool, t1: int) -> None:
+        if status:
+            reason = plant_native.FK_REASONS[status]
+            if status == 2:
+                reason = f"no convergence (residual {float(st.D[st.d['FK_RES']]):.3g} m)"
+            self._kin_error = reason
+            log.debug("t = %.3f s: forward kinematics failed (%s): leg step undone",
+                      t1 * 1e-6, reason)
+        if fell:
+            log.error("t = %.3f s: no ring holds: the robot falls", t1 * 1e-6)
 
     def _fast_outputs(self, st: StepState, events: tuple[SensorEvent, ...],
                       new_violations: tuple[Violation, ...],
@@ -820,9 +884,13 @@ class Plant:
 
     def outputs(self, events: tuple[SensorEvent, ...] | None = None,
                 new_violations: tuple[Violation, ...] = ()) -> PlantOutputs:
-        ev = self._last_events if events is None else events
         if self._fast is not None:
-            return self._fast_outputs(self._fast, ev, new_violations)
+            if events is None:
+                if self._last_events is None:
+                    self._last_events = self._fast_events(self._fast, self._last_n_ev)
+                events = self._last_events
+            return self._fast_outputs(self._fast, events, new_violations)
+        ev = self._last_events if events is None else events
         pads = (Clamp.contact_mask(self._contacts(0)), Clamp.contact_mask(self._contacts(1)))
         us_um = self._us_um
         rings = {e.ring for e in ev}

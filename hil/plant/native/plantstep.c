@@ -19,6 +19,7 @@
 #include <stdint.h>
 
 #include "plantgeo.h"
+#include "ringclimb.h" /* the DBC's pack functions (firmware/gen, generated with cantools) */
 
 /* ---- D: doubles ---------------------------------------------------------------------------- */
 enum {
@@ -85,6 +86,10 @@ int pg_plant_step(double *D, int64_t *I, int64_t dt_us, const double *setpoints,
                   int release_b, int enabled);
 void pg_plant_finish(double *D, int64_t *I);
 void pg_plant_refresh(double *D, int64_t *I);
+int pg_plant_step_10um(double *D, int64_t *I, int64_t dt_us, int has_setpoints, int64_t s1,
+                       int64_t s2, int64_t s3, int64_t s4, int64_t s5, int64_t s6, int release_a,
+                       int release_b, int enabled);
+int pg_plant_frames(const int64_t *I, uint8_t *out, int size);
 
 /* The offsets, in the order hil/plant/native.py lists them (StepLayout). */
 int pg_step_layout(int64_t *out, int n)
@@ -426,4 +431,84 @@ int pg_plant_step(double *D, int64_t *I, int64_t dt_us, const double *setpoints,
     }
     pg_plant_finish(D, I);
     return 0;
+}
+
+/* pg_plant_step with the setpoints as the SimLegSet frames carry them (10 µm units): the same
+ * conversion as the Python side's float64(v) * 1e-5 */
+int pg_plant_step_10um(double *D, int64_t *I, int64_t dt_us, int has_setpoints, int64_t s1,
+                       int64_t s2, int64_t s3, int64_t s4, int64_t s5, int64_t s6, int release_a,
+                       int release_b, int enabled)
+{
+    double sp[6] = {(double)s1 * 1e-5, (double)s2 * 1e-5, (double)s3 * 1e-5,
+                    (double)s4 * 1e-5, (double)s5 * 1e-5, (double)s6 * 1e-5};
+    return pg_plant_step(D, I, dt_us, has_setpoints ? sp : NULL, release_a, release_b, enabled);
+}
+
+/* The plant's sim I/O frames of the current state (hil.plant_bus.PlantBus.inputs without
+ * fault injection), packed by the DBC's generated code, in the order SimLegPos123_N1,
+ * SimLegPos456_N1, SimClampIn_N1, SimUltrasonic_N1, SimClampIn_N2, SimUltrasonic_N2: 36 bytes.
+ * Returns the bytes written, or -1 when a value is outside its signal's range (the Python
+ * packers then raise the error) or the buffer is too small. */
+int pg_plant_frames(const int64_t *I, uint8_t *out, int size)
+{
+    if (size < 36) {
+        return -1;
+    }
+    for (int k = 0; k < 6; ++k) {
+        if (I[I_LEG10 + k] < 0 || I[I_LEG10 + k] > 65535) {
+            return -1;
+        }
+    }
+    for (int k = 0; k < 6; ++k) {
+        if (I[I_US_UM + k] < 0 || I[I_US_UM + k] > 1048575) {
+            return -1;
+        }
+    }
+    uint8_t tick_low = (uint8_t)(I[I_TICK] & 0xFF);
+    uint8_t stop = (uint8_t)I[I_STOP_MASK];
+    struct ringclimb_sim_leg_pos123_n1_t a = {
+        .leg1_pos_10um = (uint16_t)I[I_LEG10], .leg2_pos_10um = (uint16_t)I[I_LEG10 + 1],
+        .leg3_pos_10um = (uint16_t)I[I_LEG10 + 2], .tick_low = tick_low,
+        .end_stop = (uint8_t)(stop & 7u), .drive_fault = 0};
+    struct ringclimb_sim_leg_pos456_n1_t b = {
+        .leg4_pos_10um = (uint16_t)I[I_LEG10 + 3], .leg5_pos_10um = (uint16_t)I[I_LEG10 + 4],
+        .leg6_pos_10um = (uint16_t)I[I_LEG10 + 5], .tick_low = tick_low,
+        .end_stop = (uint8_t)((stop >> 3) & 7u), .drive_fault = 0};
+    int n = 0;
+    if (ringclimb_sim_leg_pos123_n1_pack(out, &a, 8) != 8 ||
+        ringclimb_sim_leg_pos456_n1_pack(out + 8, &b, 8) != 8) {
+        return -1;
+    }
+    n = 16;
+    for (int r = 0; r < 2; ++r) {
+        int64_t travel = I[I_TRAVEL + r];
+        uint8_t pads = (uint8_t)I[I_CONTACT + r];
+        uint8_t closed = travel == I[I_FULL_US], open = travel == 0;
+        const int64_t *um = I + I_US_UM + 3 * r, *echo = I + I_US_ECHO + 3 * r;
+        int rc_c, rc_u;
+        if (r == 0) {
+            struct ringclimb_sim_clamp_in_n1_t c = {.pad_contact = pads, .closed_sw = closed,
+                                                     .open_sw = open, .tick_low = tick_low};
+            struct ringclimb_sim_ultrasonic_n1_t u = {
+                .us1_um = (uint32_t)(echo[0] ? um[0] : 0), .us2_um = (uint32_t)(echo[1] ? um[1] : 0),
+                .us3_um = (uint32_t)(echo[2] ? um[2] : 0), .echo1 = echo[0] != 0,
+                .echo2 = echo[1] != 0, .echo3 = echo[2] != 0};
+            rc_c = ringclimb_sim_clamp_in_n1_pack(out + n, &c, 2);
+            rc_u = ringclimb_sim_ultrasonic_n1_pack(out + n + 2, &u, 8);
+        } else {
+            struct ringclimb_sim_clamp_in_n2_t c = {.pad_contact = pads, .closed_sw = closed,
+                                                     .open_sw = open, .tick_low = tick_low};
+            struct ringclimb_sim_ultrasonic_n2_t u = {
+                .us1_um = (uint32_t)(echo[0] ? um[0] : 0), .us2_um = (uint32_t)(echo[1] ? um[1] : 0),
+                .us3_um = (uint32_t)(echo[2] ? um[2] : 0), .echo1 = echo[0] != 0,
+                .echo2 = echo[1] != 0, .echo3 = echo[2] != 0};
+            rc_c = ringclimb_sim_clamp_in_n2_pack(out + n, &c, 2);
+            rc_u = ringclimb_sim_ultrasonic_n2_pack(out + n + 2, &u, 8);
+        }
+        if (rc_c != 2 || rc_u != 8) {
+            return -1;
+        }
+        n += 10;
+    }
+    return n;
 }

@@ -173,6 +173,10 @@ def test_the_compiled_step_is_the_kernel_by_kernel_step_bit_for_bit(
         p, R = pl.pose(0)
         pl.set_ring_pose(0, p + R @ np.array([0.002, -0.001, 0.0]), R)
         o += _climb(pl, rng, 2)
+        L = pl.legs.position_m.copy()
+        for _ in range(3):  # both clamped and driven; a setpoint beyond the stroke
+            o.append(pl.step_us(20_000, L + 0.002, (False, False)))
+        o.append(pl.step_us(20_000, np.array([*L[:5], 0.7]), (False, False)))
         o.append(pl.step_us(70_000, None, (False, False)))  # a long step: several readings
         outs.append(o)
         assert k == 0 or pl.fk_iterations == plants[0].fk_iterations
@@ -190,6 +194,12 @@ def test_the_compiled_step_is_the_kernel_by_kernel_step_bit_for_bit(
         va, vb = getattr(sa, f.name), getattr(sb, f.name)
         assert np.array_equal(va, vb) if isinstance(va, np.ndarray) else va == vb, f.name
     assert sum(len(o.events) for o in outs[1]) > 100
+    ma, mb = plants[0].monitor, plants[1].monitor  # the quick invariant test in C, and the rest
+    assert (ma.ticks, ma.max_centring_error_m, ma.min_gap_m) == (
+        mb.ticks, mb.max_centring_error_m, mb.min_gap_m)
+    assert [v.as_dict() for v in ma.violations] == [v.as_dict() for v in mb.violations]
+    assert {v.kind for v in mb.violations} >= {"legs_driven_while_both_clamped",
+                                                "leg_setpoint_out_of_stroke"}
     # it climbed (several re-anchors of each ring's local model) and the blocked pads showed
     assert np.linalg.norm(tb.p[1] - plants[1].structure.evaluate(np.array(0.5)).centre) > 0.1
     assert any(o.pad_contact[1] == 0 and o.closed_switch[1] for o in outs[1])

@@ -143,7 +143,7 @@ def _all_hold(state: TickState, robot: Robot, deadband_m: float) -> bool:
     hold_a, hold_b = state.holding
     if state.fallen or not (hold_a or hold_b) or state.kinematics_error:
         return False
-    lo, hi = robot.leg_min_um * UM - 1e-9, robot.leg_max_um * UM + 1e-9
+    lo, hi = InvariantMonitor.stroke_bounds(robot)
     lengths = state.leg_lengths_m.tolist() if isinstance(state.leg_lengths_m, np.ndarray) \
         else [float(x) for x in state.leg_lengths_m]
     for x in lengths:
@@ -181,6 +181,16 @@ class InvariantMonitor:
     ticks: int = 0
     _open: dict[tuple[str, str], Violation] = field(default_factory=dict)
 
+    @staticmethod
+    def stroke_bounds(robot: Robot) -> tuple[float, float]:
+        """The stroke as the quick test sees it (widened by the check's 1 nm tolerance); the
+        compiled plant's quick test (``pg_plant_all_hold``) gets the same two numbers."""
+        return robot.leg_min_um * UM - 1e-9, robot.leg_max_um * UM + 1e-9
+
+    def close_all(self) -> None:
+        """A tick with no finding: every open episode ends."""
+        self._open.clear()
+
     def update(self, state: TickState) -> list[Violation]:
         """Check one tick; returns the episodes that START at this tick."""
         self.ticks += 1
@@ -191,7 +201,7 @@ class InvariantMonitor:
                                                    state.centring_error_m[r])
             self.min_gap_m[r] = min(self.min_gap_m[r], state.ring_gap_m[r])
         if _all_hold(state, self.robot, self.deadband_m):
-            self._open.clear()  # every open episode ends
+            self.close_all()
             return []
         found = check_tick(state, self.robot, self.deadband_m)
         seen: set[tuple[str, str]] = set()

@@ -110,6 +110,8 @@ class Native:
         lib.pg_plant_step_10um.restype = _I
         lib.pg_plant_frames.argtypes = [_P, _P, _I]
         lib.pg_plant_frames.restype = _I
+        lib.pg_plant_all_hold.argtypes = [_P, _P, _D, _D, _D]
+        lib.pg_plant_all_hold.restype = _I
         self.lib = lib
 
     # ---- local tubes ---------------------------------------------------------------------------
@@ -390,6 +392,7 @@ class StepState:
         self.o_step: tuple[int, ...] = ()
         self.o_out: tuple[int, ...] = ()
         self.sp_view = self.setpoints
+        self.inv_lo = self.inv_hi = 0.0
 
     def set_noise(self, noise: FloatArray) -> None:
         """A new noise buffer (σ-scaled draws, consumed in order from the start)."""

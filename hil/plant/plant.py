@@ -359,6 +359,8 @@ class Plant:
         st.o_out = (i["US_UM"], i["US_ECHO"], i["US_T"], i["FULL_US"], i["TRAVEL"], i["LEG10"],
                     i["STOP_MASK"], i["CONTACT"], i["UPDATED"])
         st.sp_view = D[d["LEG_SP"]:d["LEG_SP"] + 6]  # the setpoints of step_frames' steps
+        lo, hi = InvariantMonitor.stroke_bounds(self.robot)
+        st.inv_lo, st.inv_hi = lo, hi
         self._last_n_ev = 0
         return st
 
@@ -687,6 +689,7 @@ class Plant:
         if self._fast is not None:
             st = self._fast
             st.I[st.i["BLOCKED"] + r] = int(blocked)
+            st.lib.pg_plant_refresh(st.D_addr, st.I_addr)
 
     def _contacts(self, r: int) -> tuple[bool, ...]:
         c = self.clamps[r]
@@ -785,6 +788,23 @@ class Plant:
         if not self._invariants_due:
             return ()
         self._invariants_due = False
+        st = self._fast
+        if st is not None:
+            # the common tick: the quick test of InvariantMonitor.update in C, the rest of
+            # that method here (the extremes, the end of every open episode)
+            mon = self.monitor
+            if st.lib.pg_plant_all_hold(st.D_addr, st.I_addr, st.inv_lo, st.inv_hi,
+                                        mon.deadband_m):
+                mon.ticks += 1
+                o = st.d["GAP"]
+                gaps = st.D[o:o + 2].tolist()
+                ce = self.centring_errors()
+                for r in (0, 1):
+                    if math.isfinite(ce[r]):
+                        mon.max_centring_error_m[r] = max(mon.max_centring_error_m[r], ce[r])
+                    mon.min_gap_m[r] = min(mon.min_gap_m[r], gaps[r])
+                mon.close_all()
+                return ()
         return tuple(self.monitor.update(self.tick_state()))
 
     def _place_free(self, base: int, lengths_before: FloatArray) -> None:

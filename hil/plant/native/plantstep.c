@@ -90,6 +90,7 @@ int pg_plant_step_10um(double *D, int64_t *I, int64_t dt_us, int has_setpoints, 
                        int64_t s2, int64_t s3, int64_t s4, int64_t s5, int64_t s6, int release_a,
                        int release_b, int enabled);
 int pg_plant_frames(const int64_t *I, uint8_t *out, int size);
+int pg_plant_all_hold(double *D, int64_t *I, double lo, double hi, double deadband);
 
 /* The offsets, in the order hil/plant/native.py lists them (StepLayout). */
 int pg_step_layout(int64_t *out, int n)
@@ -511,4 +512,37 @@ int pg_plant_frames(const int64_t *I, uint8_t *out, int size)
         n += 10;
     }
     return n;
+}
+
+/* hil.plant.invariants._all_hold on the current state: 1 only when the invariant check has no
+ * finding (every ring-holding, leg, setpoint and clearance condition holds); 0 sends the tick
+ * to the full Python check.  lo/hi: the stroke widened by the check's tolerance. */
+int pg_plant_all_hold(double *D, int64_t *I, double lo, double hi, double deadband)
+{
+    int hold_a = holding(D, I, 0), hold_b = holding(D, I, 1);
+    if (I[I_FALLEN] || !(hold_a || hold_b) || I[I_KIN_STATUS]) {
+        return 0;
+    }
+    for (int k = 0; k < 6; ++k) {
+        double x = D[D_LEG_POS + k];
+        if (!(lo <= x && x <= hi)) {
+            return 0;
+        }
+    }
+    if (I[I_HAS_SP]) {
+        for (int k = 0; k < 6; ++k) {
+            double x = D[D_LEG_SP + k];
+            if (!(lo <= x && x <= hi)) {
+                return 0;
+            }
+        }
+        if (hold_a && hold_b && I[I_ENABLED]) {
+            for (int k = 0; k < 6; ++k) {
+                if (!(fabs(D[D_LEG_SP + k] - D[D_LEG_POS + k]) <= deadband)) {
+                    return 0;
+                }
+            }
+        }
+    }
+    return ring_gap(D, I, 0) > 0.0 && ring_gap(D, I, 1) > 0.0;
 }

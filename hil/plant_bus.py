@@ -19,6 +19,7 @@ import numpy as np
 
 from hil.faults import FaultInjector
 from hil.plant import Plant
+from hil.plant.native import InputLatch
 from hil.plant.plant import PlantOutputs
 from hil.simcodec import Codec
 from protocol.db import database
@@ -56,17 +57,71 @@ class PlantBus:
              (*packer(f"SimUltrasonic_N{node}", "Us1_um", "Us2_um", "Us3_um", "Echo1", "Echo2",
                       "Echo3"), {}))
             for node in (1, 2))
-        self.setpoints_10um: list[int | None] = [None] * 6
-        self.legs_enabled = False
-        self.release = [False, False]
+        self._setpoints_10um: list[int | None] = [None] * 6
+        self._legs_enabled = False
+        self._release = [False, False]
         self.out: PlantOutputs | None = plant.outputs()
         self.start = plant.truth()
         #: the compiled path (module docstring): the packed frames of the last step, or None
         self._raw = plant._fast is not None and faults is None
         self._packed: bytes | None = None
+        self.latch = InputLatch(plant.native, self.db) \
+            if self._raw and plant.native is not None else None
+        if self.latch is None:
+            self._raw = False
         self._fids = tuple(self._msgs[n].frame_id for n in (
             "SimLegPos123_N1", "SimLegPos456_N1", "SimClampIn_N1", "SimUltrasonic_N1",
             "SimClampIn_N2", "SimUltrasonic_N2"))
+
+    # ---- the latest accepted commands (the latch's, on the compiled path) ----------------------
+    @property
+    def setpoints_10um(self) -> list[int | None]:
+        if self.latch is None:
+            return self._setpoints_10um
+        e, have = self.latch.E, int(self.latch.E[InputLatch.HAVE])
+        return [int(e[i]) if have >> i & 1 else None for i in range(6)]
+
+    @setpoints_10um.setter
+    def setpoints_10um(self, values: list[int | None]) -> None:
+        if self.latch is None:
+            self._setpoints_10um = list(values)
+            return
+        e = self.latch.E
+        e[InputLatch.HAVE] = sum(1 << i for i, v in enumerate(values) if v is not None)
+        for i, v in enumerate(values):
+            e[i] = 0 if v is None else int(v)
+
+    @property
+    def legs_enabled(self) -> bool:
+        return self._legs_enabled if self.latch is None else \
+            bool(self.latch.E[InputLatch.ENABLE])
+
+    @legs_enabled.setter
+    def legs_enabled(self, value: bool) -> None:
+        if self.latch is None:
+            self._legs_enabled = bool(value)
+        else:
+            self.latch.E[InputLatch.ENABLE] = int(bool(value))
+
+    @property
+    def release(self) -> list[bool]:
+        if self.latch is None:
+            return self._release
+        e = self.latch.E
+        return [bool(e[InputLatch.RELEASE]), bool(e[InputLatch.RELEASE + 1])]
+
+    @release.setter
+    def release(self, values: list[bool]) -> None:
+        if self.latch is None:
+            self._release = [bool(values[0]), bool(values[1])]
+        else:
+            self.latch.E[InputLatch.RELEASE:InputLatch.RELEASE + 2] = [int(bool(v))
+                                                                      for v in values]
+
+    def take_raw(self, fid: int, data: bytes) -> int:
+        """A node output for the plant on the compiled path: 1 accepted, 0 rejected (E2E), -1
+        not handled here (then the runner checks and decodes it and calls :meth:`apply`)."""
+        return -1 if self.latch is None else self.latch.take(fid, data)
 
     def _frames_of(self, b: bytes) -> list[tuple[int, bytes]]:
         f = self._fids
@@ -121,16 +176,20 @@ class PlantBus:
             sp = self.setpoints_10um
             for i, key in zip(range(first, first + 3), _LEG_SET[first:first + 3], strict=True):
                 sp[i] = int(signals[key])
+            self.setpoints_10um = sp
             self.legs_enabled = bool(signals["Enable"])
         else:  # SimClampOut_N1 / _N2
-            self.release[kind - 2] = bool(signals["Release"])
+            release = self.release
+            release[kind - 2] = bool(signals["Release"])
+            self.release = release
 
     def advance(self, dt_s: float) -> None:
         if self._raw and not self.unpowered:
-            sp10 = self.setpoints_10um
+            e = self.latch.E.tolist()  # type: ignore[union-attr]
             self._packed = self.plant.step_frames(
-                int(round(dt_s * 1e6)), None if None in sp10 else sp10,  # type: ignore[arg-type]
-                self.release[0], self.release[1], self.legs_enabled)
+                int(round(dt_s * 1e6)), e[0:6] if e[InputLatch.HAVE] == 0x3F else None,
+                e[InputLatch.RELEASE] != 0, e[InputLatch.RELEASE + 1] != 0,
+                e[InputLatch.ENABLE] != 0)
             self.out = None  # the outputs are built only when asked for (inputs() without
             return  # packed frames, plant.outputs())
         sp = None

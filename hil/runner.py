@@ -348,6 +348,10 @@ class LockStep:
         self._host_queue: list[tuple[int, bytes]] = []
         self._trace_due: tuple[int, list[tuple[int, bytes]]] | None = None
         self._timing = {"inputs": 0.0, "frames": 0.0, "plant": 0.0}
+        # a plant that checks and decodes its own inputs in C (hil.plant_bus.PlantBus on the
+        # compiled path): 1 accepted, 0 rejected, -1 not handled there
+        take = getattr(plant, "take_raw", None)
+        self._take: Callable[[int, bytes], int] | None = take if callable(take) else None
 
     @property
     def timing(self) -> dict[str, float]:
@@ -413,15 +417,21 @@ class LockStep:
         names = self._names
         t_s = t_us / 1e6
         on_frame = self.on_frame
+        take = self._take
         for fid, data in frames:
             name = names.get(fid)
             if name is None:
                 continue
             if 0x700 <= fid < 0x720:  # node outputs to the plant: E2E protected
-                if self.e2e.receive((fid, data)) not in _ACCEPTED:
+                taken = take(fid, data) if take is not None else -1
+                if taken == 0:
                     self.rejected_inputs += 1
                     continue
-                self.plant.apply(name, self.codec.decode(fid, data))
+                if taken < 0:
+                    if self.e2e.receive((fid, data)) not in _ACCEPTED:
+                        self.rejected_inputs += 1
+                        continue
+                    self.plant.apply(name, self.codec.decode(fid, data))
             if on_frame is not None:
                 on_frame(fid, data, t_s)
         t3 = time.perf_counter()

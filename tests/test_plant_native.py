@@ -245,6 +245,69 @@ def test_the_compiled_frames_are_the_python_packers_frames(scenario: str,
     assert np.linalg.norm(end.p[1] - buses[0].start.p[1]) > 0.07  # it climbed
 
 
+def test_the_compiled_input_latch_judges_and_decodes_as_the_runner(nat: native.Native) -> None:
+    """The plant's inputs on the compiled path (E2E check and decoding in C) against the
+    runner's Python path (FastE2EReceiver, the codec, PlantBus.apply): the same frames accepted
+    and rejected, the same commands latched, over valid sequences, repeats, gaps, bit flips,
+    wrong lengths and garbage."""
+    from hil.plant_bus import PlantBus
+    from hil.simcodec import Codec, FastE2EReceiver
+    from protocol.db import database
+    from protocol.e2e import E2ESender, Verdict
+
+    db = database()
+    sc = load_scenario("straight_tube")
+    raw = PlantBus(Plant(sc.structure, sc.plant_config(), seed=1))
+    ref = PlantBus(Plant(sc.structure, dataclasses.replace(sc.plant_config(), native=False),
+                         seed=1))
+    assert raw.latch is not None and ref.latch is None
+    rx, codec, names = FastE2EReceiver(db), Codec.of(db), {m.frame_id: m.name for m in db.messages}
+    tx = E2ESender(db)
+    rng = np.random.default_rng(3)
+    frames: list[tuple[int, bytes]] = []
+    for k in range(400):
+        name = ("SimLegSet123_N1", "SimLegSet456_N1", "SimClampOut_N1", "SimClampOut_N2")[k % 4]
+        fid = db.get_message_by_name(name).frame_id
+        if name.startswith("SimLegSet"):
+            sig = {"Enable": int(rng.integers(2))} | {
+                f"Leg{i}Set_10um": int(rng.integers(38000, 58001))
+                for i in ((1, 2, 3) if "123" in name else (4, 5, 6))}
+        else:
+            sig = {"Release": int(rng.integers(2))}
+        data = tx.protect(name, sig)
+        roll = rng.random()
+        if roll < 0.08:
+            data = bytes([data[0] ^ (1 << int(rng.integers(8)))]) + data[1:]  # CRC byte
+        elif roll < 0.16:
+            i = int(rng.integers(len(data)))
+            data = data[:i] + bytes([data[i] ^ (1 << int(rng.integers(8)))]) + data[i + 1:]
+        elif roll < 0.2:
+            data = data[:-1]
+        elif roll < 0.24:
+            data = bytes(rng.integers(0, 256, int(rng.integers(0, 9))).astype(np.uint8))
+        frames.append((fid, data))
+        if roll > 0.95:
+            frames.append((fid, data))  # repeated
+        if 0.9 < roll <= 0.95:
+            for _ in range(3):  # a gap: the counter jumps
+                tx.protect(name, sig)
+    verdicts = []
+    for fid, data in frames:
+        got = raw.take_raw(fid, data)
+        v = rx.receive((fid, data))
+        ok = v in (Verdict.OK, Verdict.INITIAL)
+        if ok:
+            ref.apply(names[fid], codec.decode(fid, data))
+        assert got == int(ok), (hex(fid), data.hex(), v)
+        verdicts.append(v)
+        assert (raw.setpoints_10um, raw.release, raw.legs_enabled) == (
+            ref.setpoints_10um, ref.release, ref.legs_enabled)
+    assert {Verdict.OK, Verdict.INITIAL, Verdict.BAD_CRC, Verdict.BAD_LENGTH, Verdict.REPEATED,
+            Verdict.WRONG_SEQUENCE} <= set(verdicts)
+    assert None not in raw.setpoints_10um
+    assert raw.take_raw(0x123, b"\x00") == -1  # not a plant input
+
+
 def test_the_python_reference_runs_when_asked(nat: native.Native) -> None:
     sc = load_scenario("straight_tube")
     plant = Plant(sc.structure, dataclasses.replace(sc.plant_config(), native=False))

@@ -112,6 +112,10 @@ class Native:
         lib.pg_plant_frames.restype = _I
         lib.pg_plant_all_hold.argtypes = [_P, _P, _D, _D, _D]
         lib.pg_plant_all_hold.restype = _I
+        lib.pg_bus_layout.argtypes = []
+        lib.pg_bus_layout.restype = _I
+        lib.pg_bus_take.argtypes = [_P, _I, ct.c_char_p, _I]
+        lib.pg_bus_take.restype = _I
         self.lib = lib
 
     # ---- local tubes ---------------------------------------------------------------------------
@@ -404,6 +408,39 @@ class StepState:
 
     def pose_addr(self, r: int) -> int:
         return self.D_addr + 8 * (self.d["POSE"] + 12 * r)
+
+
+class InputLatch:
+    """The plant's inputs on the compiled path (``pg_bus_take``, hil/plant/native/plantstep.c):
+    the node outputs SimLegSet123_N1, SimLegSet456_N1, SimClampOut_N1 and SimClampOut_N2 are
+    E2E-checked (the firmware's ``rc_e2e_rx_check``, the protocol's definition) and decoded in
+    C into ``E``: setpoints (10 µm), the mask of those received, the legs' enable and the
+    clamps' release drives."""
+
+    SP, HAVE, ENABLE, RELEASE, MSG, MSG_WIDTH = 0, 6, 7, 8, 10, 7
+    NAMES = ("SimLegSet123_N1", "SimLegSet456_N1", "SimClampOut_N1", "SimClampOut_N2")
+
+    def __init__(self, native: Native, db: Any) -> None:
+        from protocol.db import e2e_table
+
+        self.lib = native.lib
+        n = int(self.lib.pg_bus_layout())
+        if n != self.MSG + 4 * self.MSG_WIDTH:
+            raise OSError("plant input latch layout differs (rebuild with make firmware)")
+        self.E = np.zeros(n, dtype=np.int64)
+        self.addr = _addr(self.E)
+        table = e2e_table(db)
+        msgs = {m.name: m for m in db.messages}
+        for k, name in enumerate(self.NAMES):
+            info = table[msgs[name].frame_id]
+            base = self.MSG + self.MSG_WIDTH * k
+            self.E[base:base + 4] = (info.frame_id, info.data_id, info.length, info.max_delta)
+        self.frame_ids = frozenset(msgs[name].frame_id for name in self.NAMES)
+        self._take = self.lib.pg_bus_take
+
+    def take(self, fid: int, data: bytes) -> int:
+        """1 accepted, 0 rejected (length, CRC or counter), -1 not a plant input."""
+        return int(self._take(self.addr, fid, data, len(data)))
 
 
 def native_path(lib: Any) -> str:

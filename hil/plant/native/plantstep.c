@@ -19,6 +19,7 @@
 #include <stdint.h>
 
 #include "plantgeo.h"
+#include "rc_e2e.h"     /* the firmware's E2E check (firmware/src), the protocol's definition */
 #include "ringclimb.h" /* the DBC's pack functions (firmware/gen, generated with cantools) */
 
 /* ---- D: doubles ---------------------------------------------------------------------------- */
@@ -91,6 +92,8 @@ int pg_plant_step_10um(double *D, int64_t *I, int64_t dt_us, int has_setpoints, 
                        int release_b, int enabled);
 int pg_plant_frames(const int64_t *I, uint8_t *out, int size);
 int pg_plant_all_hold(double *D, int64_t *I, double lo, double hi, double deadband);
+int pg_bus_layout(void);
+int pg_bus_take(int64_t *E, int fid, const uint8_t *data, int len);
 
 /* The offsets, in the order hil/plant/native.py lists them (StepLayout). */
 int pg_step_layout(int64_t *out, int n)
@@ -545,4 +548,82 @@ int pg_plant_all_hold(double *D, int64_t *I, double lo, double hi, double deadba
         }
     }
     return ring_gap(D, I, 0) > 0.0 && ring_gap(D, I, 1) > 0.0;
+}
+
+/* ---- the plant's input latch (hil.plant_bus.PlantBus on the compiled path) -----------------
+ * E (int64): the latest accepted leg setpoints (10 µm) with a mask of those received, the
+ * legs' enable, both clamps' release drive, and per plant-bound message (SimLegSet123_N1,
+ * SimLegSet456_N1, SimClampOut_N1, SimClampOut_N2, set by Python from the DBC) its frame id,
+ * E2E data id, length and counter check state. */
+enum {
+    E_SP = 0,        /* [6] */
+    E_HAVE = 6,      /* bit i: setpoint i received */
+    E_ENABLE = 7,
+    E_RELEASE = 8,   /* [2] */
+    E_MSG = 10,      /* [4][E_MSG_WIDTH] */
+    E_MSG_WIDTH = 7, /* fid, data id, length, max delta, last counter, synced, fresh */
+    E_SIZE = E_MSG + 4 * E_MSG_WIDTH
+};
+
+int pg_bus_layout(void) { return E_SIZE; }
+
+/* One node output for the plant: the E2E check (length, CRC, counter: hil.simcodec.
+ * FastE2EReceiver's verdicts, by the firmware's rc_e2e_rx_check), then the signals into the
+ * latch.  Returns 1 accepted (OK or INITIAL), 0 rejected, -1 not one of the four messages. */
+int pg_bus_take(int64_t *E, int fid, const uint8_t *data, int len)
+{
+    int k = 0;
+    while (k < 4 && E[E_MSG + E_MSG_WIDTH * k] != fid) {
+        ++k;
+    }
+    if (k == 4) {
+        return -1;
+    }
+    int64_t *m = E + E_MSG + E_MSG_WIDTH * k;
+    rc_e2e_rx_t rx = {.last_counter = (uint8_t)m[4], .max_delta = (uint8_t)m[3],
+                      .synced = m[5] != 0, .fresh = m[6] != 0};
+    if (len < 0 || len > 8) {
+        return 0;
+    }
+    int rc = rc_e2e_rx_check(&rx, (uint8_t)m[1], data, (uint8_t)len, (uint8_t)m[2]);
+    m[4] = rx.last_counter;
+    m[5] = rx.synced;
+    m[6] = rx.fresh;
+    if (rc != RC_E2E_OK) {
+        return 0;
+    }
+    if (k == 0) {
+        struct ringclimb_sim_leg_set123_n1_t a;
+        if (ringclimb_sim_leg_set123_n1_unpack(&a, data, (size_t)len) != 0) {
+            return 0;
+        }
+        E[E_SP] = a.leg1_set_10um;
+        E[E_SP + 1] = a.leg2_set_10um;
+        E[E_SP + 2] = a.leg3_set_10um;
+        E[E_HAVE] |= 7;
+        E[E_ENABLE] = a.enable != 0;
+    } else if (k == 1) {
+        struct ringclimb_sim_leg_set456_n1_t b;
+        if (ringclimb_sim_leg_set456_n1_unpack(&b, data, (size_t)len) != 0) {
+            return 0;
+        }
+        E[E_SP + 3] = b.leg4_set_10um;
+        E[E_SP + 4] = b.leg5_set_10um;
+        E[E_SP + 5] = b.leg6_set_10um;
+        E[E_HAVE] |= 0x38;
+        E[E_ENABLE] = b.enable != 0;
+    } else if (k == 2) {
+        struct ringclimb_sim_clamp_out_n1_t c;
+        if (ringclimb_sim_clamp_out_n1_unpack(&c, data, (size_t)len) != 0) {
+            return 0;
+        }
+        E[E_RELEASE] = c.release != 0;
+    } else {
+        struct ringclimb_sim_clamp_out_n2_t c;
+        if (ringclimb_sim_clamp_out_n2_unpack(&c, data, (size_t)len) != 0) {
+            return 0;
+        }
+        E[E_RELEASE + 1] = c.release != 0;
+    }
+    return 1;
 }

@@ -472,30 +472,40 @@ class Plant:
         rel_a, rel_b = bool(clamp_release[0]), bool(clamp_release[1])
         rc = lib.pg_plant_step(st.D_addr, st.I_addr, dt_us, None if sp is None else st.sp_addr,
                                rel_a, rel_b, bool(legs_enabled))
+        iv = self._fast_after(st, rc, rel_a, rel_b, bool(legs_enabled))
+        events = self._fast_events(st, self._last_n_ev)
+        self._last_events = events
+        new: tuple[Violation, ...] = ()
+        if self.config.check_invariants and not defer_invariants:
+            new = self.check_invariants_now()
+        return self._fast_outputs(st, events, new, iv)
+
+    def _fast_after(self, st: StepState, rc: int, release_a: bool, release_b: bool,
+                    legs_enabled: bool) -> list[int]:
+        """After a compiled step: the re-anchoring it asked for (rc 1) and the rest of the step,
+        then the Python side of the state (time, clamps, FK, notes; the events and outputs only
+        when asked for). Returns the int state as a list."""
         if rc == 1:
             self._fast_anchor(st)
-            lib.pg_plant_finish(st.D_addr, st.I_addr)
-        iv = N.tolist()
+            st.lib.pg_plant_finish(st.D_addr, st.I_addr)
+        iv = st.I.tolist()
         (o_t, o_tick, o_fallen, o_travel, o_fk, o_kin, o_fell, o_nev) = st.o_step
         t1 = iv[o_t]
         self.t_us, self.tick = t1, iv[o_tick]
-        self.fallen = bool(iv[o_fallen])
-        self._legs_enabled = bool(legs_enabled)
+        self.fallen = iv[o_fallen] != 0
+        self._legs_enabled = legs_enabled
         ca, cb = self.clamps
         ca.travel_us, cb.travel_us = iv[o_travel], iv[o_travel + 1]
-        ca.release, cb.release = rel_a, rel_b
+        ca.release, cb.release = release_a, release_b
         self.fk_iterations = iv[o_fk]
         self._kin_error = ""
         if iv[o_kin] or iv[o_fell]:
             self._fast_notes(st, iv[o_kin], iv[o_fell] != 0, t1)
-        events = self._fast_events(st, iv[o_nev])
-        self._last_events = events
-        new: tuple[Violation, ...] = ()
+        self._last_events = None  # built from st.events when asked (outputs())
+        self._last_n_ev = iv[o_nev]
         if self.config.check_invariants:
             self._invariants_due = True
-            if not defer_invariants:
-                new = self.check_invariants_now()
-        return self._fast_outputs(st, events, new, iv)
+        return iv
 
     @staticmethod
     def _fast_events(st: StepState, n_ev: int) -> tuple[SensorEvent, ...]:
@@ -535,26 +545,7 @@ class Plant:
                 s1, s2, s3, s4, s5, s6 = setpoints_10um
                 rc = lib.pg_plant_step_10um(st.D_addr, st.I_addr, dt_us, 1, s1, s2, s3, s4, s5,
                                             s6, release_a, release_b, legs_enabled)
-            if rc == 1:
-                self._fast_anchor(st)
-                lib.pg_plant_finish(st.D_addr, st.I_addr)
-            iv = N.tolist()
-            (o_t, o_tick, o_fallen, o_travel, o_fk, o_kin, o_fell, o_nev) = st.o_step
-            t1 = iv[o_t]
-            self.t_us, self.tick = t1, iv[o_tick]
-            self.fallen = iv[o_fallen] != 0
-            self._legs_enabled = legs_enabled
-            ca, cb = self.clamps
-            ca.travel_us, cb.travel_us = iv[o_travel], iv[o_travel + 1]
-            ca.release, cb.release = release_a, release_b
-            self.fk_iterations = iv[o_fk]
-            self._kin_error = ""
-            if iv[o_kin] or iv[o_fell]:
-                self._fast_notes(st, iv[o_kin], iv[o_fell] != 0, t1)
-            self._last_events = None  # built from st.events when asked (outputs())
-            self._last_n_ev = iv[o_nev]
-            if self.config.check_invariants:
-                self._invariants_due = True
+            self._fast_after(st, rc, release_a, release_b, legs_enabled)
         n = lib.pg_plant_frames(st.I_addr, st.frames_addr, 64)
         return st.frames[:n].tobytes() if n > 0 else None
 

@@ -264,9 +264,6 @@ void can_io_read(can_io_t *io, uint64_t now_ms)
         if (io->fd < 0) {
             return;
         }
-        if ((size_t)n < sizeof buf) {
-            return; /* drained: poll reports what comes next (one recv a tick in lock-step) */
-        }
     }
 }
 

@@ -7,9 +7,10 @@ does, trace and all (``--no-pin``: as ``ringclimb sim --no-pin``), and writes/pr
     {"straight_tube": {"realtime_factor": ..., "us_per_tick": {"total": ..., "plant": ...}}}
 
 ``us_per_tick`` is the lock-step loop's own accounting (:attr:`hil.runner.LockStep.timing`, wall
-time per control period): ``send`` (the batch to both nodes), ``idle`` (invariants and trace
-of the previous tick, done while the nodes compute; the oracles run in their own process,
-:mod:`hil.oracle_worker`), ``wait`` (until both nodes' step done
+time per control period): ``send`` (the batch to both nodes), ``idle`` (the invariants of the
+previous tick and, every :data:`hil.runner.TRACE_TICKS` ticks, the trace of those ticks, done
+while the nodes compute; the oracles run in their own process, :mod:`hil.oracle_worker`),
+``wait`` (until both nodes' step done
 frames are in: the nodes' step and the bus round trip beyond ``idle``), ``frames`` (node outputs:
 E2E check, decode, telemetry), ``plant`` (the physics step), ``inputs`` (encoding the plant's
 frames), ``other`` (the scenario logic around the steps, start-up and shutdown) and ``total``

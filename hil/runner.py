@@ -27,7 +27,7 @@ import logging
 import socket
 import struct
 import time
-from binascii import hexlify
+from binascii import hexlify, unhexlify
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
@@ -42,6 +42,7 @@ SIM_TICK = 0x7E0
 STEP_DONE = {0x7E1: 1, 0x7E2: 2}
 _TICK_FMT = struct.Struct("<II")
 _ACCEPTED = frozenset((Verdict.OK, Verdict.INITIAL))
+TRACE_TICKS = 64  # ticks formatted and written to the trace at once
 _FRAME_HEAD: dict[int, bytes] = {}  # frame id -> b"< frame ID " (ids up to 0x7FF)
 
 
@@ -80,6 +81,36 @@ class _Peer:
         self.relay: list[bytes] = []  # frame lines from the other node for the next batch
         self.malformed = 0
         self.node = 0  # which node (1, 2), from its SimStepDone; 0 until known
+        self.io_timeout: float | None = None  # the kernel's send/receive timeout, once set
+
+    def stream(self, timeout_s: float) -> None:
+        """After the handshake: a blocking socket whose sends and receives the kernel times
+        out (``SO_SNDTIMEO``/``SO_RCVTIMEO``), so that a tick's read or write is one system
+        call (a Python socket timeout polls before every call, and setting it is another)."""
+        if self.io_timeout == timeout_s:
+            return
+        secs = int(timeout_s)
+        tv = struct.pack("ll", secs, max(int((timeout_s - secs) * 1e6), 1 if secs == 0 else 0))
+        self.sock.settimeout(None)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVTIMEO, tv)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDTIMEO, tv)
+        self.io_timeout = timeout_s
+
+    def send(self, data: bytes) -> None:
+        try:
+            self.sock.sendall(data)
+        except BlockingIOError:  # the kernel's send timeout: the node does not read
+            raise TimeoutError(f"node at {self.addr}: not reading") from None
+
+    def take(self) -> None:
+        """Receive what the node sent (blocking, up to the kernel's timeout)."""
+        try:
+            chunk = self.sock.recv(65536)
+        except BlockingIOError:  # the kernel's receive timeout
+            raise TimeoutError(f"node at {self.addr}: no answer") from None
+        if not chunk:
+            raise ConnectionError(f"node at {self.addr} closed its bus connection")
+        self.buf += chunk
 
     def element(self, deadline: float) -> bytes:
         """The next ``< ... >`` element (handshake only)."""
@@ -106,6 +137,34 @@ class _Peer:
         self.buf += chunk
 
 
+#: b"< send ID LEN" (as the nodes write it) -> (frame id, the element's length up to its
+#: ">", its spaces: every third character from the one after LEN, LEN); filled as heads are
+#: seen
+_SEND_HEADS: dict[bytes, tuple[int, int, bytes, int]] = {}
+
+
+def _parse_send(peer: _Peer, part: bytes) -> tuple[int, bytes] | None:
+    """One ``< send ID LEN B0 .. `` element (without its ``>``): the frame, or None when
+    malformed (counted and logged)."""
+    words = part.split(None, 4)  # '<', 'send', ID, LEN, 'B0 B1 ..'
+    try:
+        if words[0] != b"<" or words[1] != b"send" or len(words[2]) > 3:
+            raise ValueError(part)
+        fid = int(words[2], 16)
+        data = bytes.fromhex(words[4].decode()) if len(words) > 4 else b""
+        if len(data) != int(words[3]) or fid > 0x7FF:
+            raise ValueError(part)
+    except (ValueError, IndexError, UnicodeDecodeError):
+        peer.malformed += 1
+        log.warning("bus: node at %s sent %r: dropped", peer.addr, part[:80] + b">")
+        return None
+    n = len(data)
+    head = b"< send %03X %d" % (fid, n)
+    if part[:12] == head and len(_SEND_HEADS) < 0x800 * 9:
+        _SEND_HEADS[head] = (fid, 13 + 3 * n, b" " * (n + 1), n)
+    return fid, data
+
+
 class SimBus:
     """A socketcand rawmode server for the lock-step run (module docstring).
 
@@ -124,6 +183,8 @@ class SimBus:
         self.host = host
         self.peers: list[_Peer] = []
         self._ordered = False  # the nodes accepted by accept() put in the order of their numbers
+        self._streams = False  # every peer's socket set up for the exchanges (_Peer.stream)
+        self._timeout_s = 0.0  # the timeout the peers' sockets have
         #: fault injection (:class:`hil.faults.FaultInjector`): bus faults on the frames
         self.faults: Any = None
         #: wall time spent (s): writing batches, in the idle hook, waiting for the answers
@@ -158,6 +219,7 @@ class SimBus:
                 sock.close()
                 continue
             self.peers.append(peer)
+            self._streams = False
 
     def _handshake(self, peer: _Peer, deadline: float) -> None:
         peer.sock.sendall(b"< hi >")
@@ -192,6 +254,7 @@ class SimBus:
             return
         log.info("bus: node at %s connected", peer.addr)
         self.peers.append(peer)
+        self._streams = False
 
     def drop(self, node: int) -> None:
         """Forget a node's connection (its process was stopped)."""
@@ -203,6 +266,11 @@ class SimBus:
                  timeout_s: float = 5.0,
                  idle: Callable[[], None] | None = None) -> list[list[tuple[int, bytes]]]:
         t0 = time.perf_counter()
+        if not self._streams or timeout_s != self._timeout_s:
+            for peer in self.peers:
+                peer.stream(timeout_s)
+            self._streams = True
+            self._timeout_s = timeout_s
         secs, usecs = divmod(t_us, 1_000_000)
         stamp = b"%d.%06d" % (secs, usecs)
         batch = b"".join(frame_lines(inputs, stamp))
@@ -214,23 +282,23 @@ class SimBus:
                                              stamp))
         for peer in self.peers:
             if faults is not None and peer.node and faults.cut_off(t_s, peer.node):
-                peer.sock.sendall(sim_batch)  # cut off: its local I/O only
+                peer.send(sim_batch)  # cut off: its local I/O only
                 peer.relay = []
             elif peer.relay:
                 peer.relay.append(batch)
-                peer.sock.sendall(b"".join(peer.relay))
+                peer.send(b"".join(peer.relay))
                 peer.relay = []
             else:
-                peer.sock.sendall(batch)
+                peer.send(batch)
         t1 = time.perf_counter()
         if idle is not None:
             idle()  # work that needs no answer, while the nodes compute
         t2 = time.perf_counter()
-        deadline = time.monotonic() + timeout_s
         got = []
+        deadline = t2 + timeout_s
         for peer in self.peers:
             try:
-                got.append((peer, self._collect(peer, tick & 0xFFFFFFFF, deadline)))
+                got.append((peer, self._collect(peer, tick & 0xFFFFFFFF, deadline, timeout_s)))
             except TimeoutError:
                 raise TimeoutError(f"tick {tick}: no step done from the node at "
                                    f"{peer.addr}") from None
@@ -258,43 +326,66 @@ class SimBus:
         timing["wait"] += time.perf_counter() - t2
         return out
 
-    def _collect(self, peer: _Peer, tick: int, deadline: float) -> list[tuple[int, bytes]]:
+    def _collect(self, peer: _Peer, tick: int, deadline: float,
+                 timeout_s: float) -> list[tuple[int, bytes]]:
+        """The frames ``peer`` sent up to its step done for ``tick``. Its first read waits up
+        to the kernel's timeout (``timeout_s``); further reads, while the answer is not
+        complete, up to ``deadline`` (``time.perf_counter``)."""
         frames: list[tuple[int, bytes]] = []
         done = False
         parse = self._parse
+        first = True
         while True:
             buf = peer.buf
             if b">" in buf:
                 done = parse(peer, buf, tick, frames) or done
             if done:
+                if peer.io_timeout != timeout_s:
+                    peer.stream(timeout_s)  # the whole timeout again for the next tick
                 return frames
-            peer.recv(deadline)
+            if not first:
+                left = deadline - time.perf_counter()
+                if left <= 0:
+                    raise TimeoutError(f"node at {peer.addr}: no answer")
+                peer.stream(left)
+            peer.take()
+            first = False
 
     @staticmethod
     def _parse(peer: _Peer, buf: bytes, tick: int, frames: list[tuple[int, bytes]]) -> bool:
         """Every complete element of ``buf`` (a frame appended to ``frames``, anything
         malformed counted and dropped; the rest kept in ``peer.buf``); whether a step done
-        frame for ``tick`` was among them."""
+        frame for ``tick`` was among them.
+
+        An element in the form the nodes write (``< send %03X %u`` then `` %02X`` per byte)
+        whose head (``< send ID LEN``) was seen before takes a short way: its length and
+        spacing checked against the head's, its bytes read from the hex digits, the same
+        frame as the general parse gives."""
         done = False
         parts = buf.split(b">")
         peer.buf = parts.pop()
-        fromhex = bytes.fromhex
+        heads = _SEND_HEADS
         append = frames.append
         for part in parts:
-            words = part.split(None, 4)  # '<', 'send', ID, LEN, 'B0 B1 ..'
-            try:
-                if words[0] != b"<" or words[1] != b"send" or len(words[2]) > 3:
-                    raise ValueError(part)
-                fid = int(words[2], 16)
-                data = fromhex(words[4].decode()) if len(words) > 4 else b""
-                if len(data) != int(words[3]) or fid > 0x7FF:
-                    raise ValueError(part)
-            except (ValueError, IndexError, UnicodeDecodeError):
-                peer.malformed += 1
-                log.warning("bus: node at %s sent %r: dropped", peer.addr,
-                            part[:80] + b">")
+            head = heads.get(part[:12])
+            if head is not None and len(part) == head[1] and part[12::3] == head[2]:
+                try:
+                    data: bytes | None = unhexlify(part[13:-1].replace(b" ", b""))
+                except ValueError:  # not hex digits: the general parse names it
+                    data = None
+                if data is not None and len(data) == head[3]:  # else a space among digits
+                    fid = head[0]
+                    append((fid, data))
+                    if fid in STEP_DONE:
+                        peer.node = STEP_DONE[fid]
+                        if len(data) >= 4 and int.from_bytes(data[:4], "little") == tick:
+                            done = True
+                    continue
+            frame = _parse_send(peer, part)
+            if frame is None:
                 continue
-            append((fid, data))
+            fid, data = frame
+            append(frame)
             if fid in STEP_DONE:
                 peer.node = STEP_DONE[fid]
                 if len(data) >= 4 and int.from_bytes(data[:4], "little") == tick:
@@ -322,13 +413,14 @@ class PlantIO(Protocol):
 
 
 class LockStep:
-    """Drives a plant and the two nodes over a :class:`SimBus` in lock-step. ``on_frame`` gets
-    every node frame of a tick (in trace order) before the plant steps; ``idle`` runs each tick
+    """Drives a plant and the two nodes over a :class:`SimBus` in lock-step. ``on_frames`` gets
+    the node frames of a tick (in trace order, but for plant inputs the E2E check rejected),
+    with the tick's time, before the plant steps; ``idle`` runs each tick
     right after the batch went out, while the nodes compute."""
 
     def __init__(self, bus: SimBus, plant: PlantIO, period_ms: int = 20,
                  trace_path: Path | None = None,
-                 on_frame: Callable[[int, bytes, float], None] | None = None,
+                 on_frames: Callable[[list[tuple[int, bytes]], float], None] | None = None,
                  idle: Callable[[], None] | None = None) -> None:
         self.bus = bus
         self.idle = idle
@@ -339,14 +431,18 @@ class LockStep:
         self.e2e = FastE2EReceiver(self.db)
         self.tick = 0
         self.rejected_inputs = 0
-        self.on_frame = on_frame
+        self.on_frames = on_frames
         self._trace = trace_path.open("wb") if trace_path else None
         self._names = {m.frame_id: m.name for m in self.db.messages}
         self._sender = senders_by_id()
+        #: frame id -> the node that sends it (1, 2), or 3, 4 for node 1's, 2's step done
+        self._route = self._sender | {fid: n + 2 for fid, n in STEP_DONE.items()}
         self._trace_id = {fid: b"%03X#" % fid for fid in self._names}
         self.host_tx = E2ESender(self.db)
         self._host_queue: list[tuple[int, bytes]] = []
-        self._trace_due: tuple[int, list[tuple[int, bytes]]] | None = None
+        #: the ticks not yet in the trace file: (time, frames in trace order); formatted and
+        #: written TRACE_TICKS at a time in the idle hook, the rest at close()
+        self._trace_due: list[tuple[int, list[tuple[int, bytes]]]] = []
         self._timing = {"inputs": 0.0, "frames": 0.0, "plant": 0.0}
 
     @property
@@ -363,15 +459,25 @@ class LockStep:
         """A host frame (a command) to send with the next tick's inputs."""
         self._host_queue.append((fid, data))
 
-    def _write(self, t_us: int, frames: list[tuple[int, bytes]]) -> None:
-        if self._trace is None:
+    def _write(self) -> None:
+        """The ticks due to the trace, written (in one piece: formatting many ticks at once
+        keeps the loop's code and data hot)."""
+        due, self._trace_due = self._trace_due, []
+        if self._trace is None or not due:
             return
-        secs, usecs = divmod(t_us, 1_000_000)
-        head = b"(%d.%06d) vcan0 " % (secs, usecs)
         ids = self._trace_id
-        self._trace.write(b"".join([
-            b"%s%s%s\n" % (head, ids.get(fid) or b"%03X#" % fid, hexlify(data).upper())
-            for fid, data in frames]))
+        chunks = []
+        add = chunks.append
+        for t_us, frames in due:
+            if not frames:
+                continue
+            secs, usecs = divmod(t_us, 1_000_000)
+            head = b"(%d.%06d) vcan0 " % (secs, usecs)
+            add(head)  # then "ID#DATA" per frame, one line each
+            add((b"\n" + head).join([(ids.get(fid) or b"%03X#" % fid) + hexlify(data).upper()
+                                     for fid, data in frames]))
+            add(b"\n")
+        self._trace.write(b"".join(chunks))
 
     def step(self, timeout_s: float = 5.0) -> None:
         self.tick += 1
@@ -393,26 +499,25 @@ class LockStep:
         t2 = time.perf_counter()
         node1: list[tuple[int, bytes]] = []
         node2: list[tuple[int, bytes]] = []
-        sender = self._sender
+        route = self._route
         for received in got:
             for frame in received:
-                fid = frame[0]
-                n = STEP_DONE.get(fid)
-                if n is not None:
-                    data = frame[1]
-                    if len(data) >= 4 and int.from_bytes(data[:4], "little") != tick32:
-                        continue  # a late answer to an earlier tick (after a restart)
-                else:
-                    n = sender.get(fid, 0)
+                n = route.get(frame[0], 0)
                 if n == 1:
                     node1.append(frame)
                 elif n == 2:
                     node2.append(frame)
+                elif n:  # a node's step done
+                    data = frame[1]
+                    if len(data) >= 4 and int.from_bytes(data[:4], "little") != tick32:
+                        continue  # a late answer to an earlier tick (after a restart)
+                    (node1 if n == 3 else node2).append(frame)
         frames = node1 + node2
-        self._trace_due = (t_us, inputs + frames)  # written while the nodes compute the next
+        if self._trace is not None:
+            self._trace_due.append((t_us, inputs + frames))  # written in the idle hook
         names = self._names
         t_s = t_us / 1e6
-        on_frame = self.on_frame
+        seen = []  # what on_frames gets
         for fid, data in frames:
             name = names.get(fid)
             if name is None:
@@ -422,8 +527,9 @@ class LockStep:
                     self.rejected_inputs += 1
                     continue
                 self.plant.apply(name, self.codec.decode(fid, data))
-            if on_frame is not None:
-                on_frame(fid, data, t_s)
+            seen.append((fid, data))
+        if self.on_frames is not None:
+            self.on_frames(seen, t_s)
         t3 = time.perf_counter()
         self.plant.advance(self.period_us / 1e6)
         timing = self._timing
@@ -432,15 +538,22 @@ class LockStep:
         timing["plant"] += time.perf_counter() - t3
 
     def _idle(self) -> None:
-        if self._trace_due is not None:
-            self._write(*self._trace_due)
-            self._trace_due = None
+        if len(self._trace_due) >= TRACE_TICKS:
+            self._write()
         if self.idle is not None:
             self.idle()
 
-    def close(self) -> None:
-        if self._trace_due is not None:
-            self._write(*self._trace_due)
-            self._trace_due = None
+    def flush(self) -> None:
+        """Write what the trace is due (every tick stepped so far) to its file."""
+        self._write()
         if self._trace is not None:
-            self._trace.close()
+            self._trace.flush()
+
+    def close(self) -> None:
+        """Write the rest of the trace and close it (also after an error: the trace then holds
+        every tick up to it)."""
+        try:
+            self._write()
+        finally:
+            if self._trace is not None:
+                self._trace.close()

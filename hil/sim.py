@@ -39,7 +39,7 @@ from host.seriallink import SerialLink
 from host.telemetry import CommandAck, FaultReport, Heartbeat, ParamReply, split_name
 from protocol.db import database, e2e_table
 from protocol.e2e import E2ESender, Verdict
-from protocol.e2e import check as e2e_check
+from protocol.e2e import check_bytes as e2e_check_bytes
 from protocol.enums import NodeState
 
 log = logging.getLogger(__name__)
@@ -250,19 +250,27 @@ class Simulation:
         def check_pending() -> None:
             bus.idle()  # the plant's invariants of the last tick, while the nodes compute
 
-        def on_frame(fid: int, data: bytes, t: float) -> None:
-            if fid not in wanted:
-                name, length = lengths[fid]
-                if len(data) != length:
-                    raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
-                return
-            if fid in oracle_ids:
-                name, length = lengths[fid]
-                if len(data) != length:
-                    raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
-                oracle_worker.add(fid, data, t)
-                return
-            if fid in protected and e2e_check((fid, data), db) is not Verdict.OK:
+        # per frame id: (what to do, name, DBC length, E2E parameters): 0 a length check, 1 a
+        # length check and the oracles, 2 decoded (after the E2E check when protected)
+        e2e = e2e_table(db)
+        kinds = {fid: (0 if fid not in wanted else 1 if fid in oracle_ids else 2,
+                       name, length, e2e.get(fid) if fid in protected else None)
+                 for fid, (name, length) in lengths.items()}
+        oracle_add = oracle_worker.add
+
+        def on_frames(frames: list[tuple[int, bytes]], t: float) -> None:
+            for fid, data in frames:
+                kind, name, length, info = kinds[fid]
+                if kind != 2:
+                    if len(data) != length:
+                        raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
+                    if kind:
+                        oracle_add(fid, data, t)
+                    continue
+                on_decoded(fid, data, t, info)
+
+        def on_decoded(fid: int, data: bytes, t: float, info: Any) -> None:
+            if info is not None and e2e_check_bytes(info, data) is not Verdict.OK:
                 state["rejected_frames"] += 1  # a corrupted safety frame: the CRC catches it
                 return
             try:
@@ -282,7 +290,7 @@ class Simulation:
                                                  f"{obj.status!s}")
 
         ls = LockStep(simbus, bus, sc.control.period_ms,
-                      self.out / "trace.log" if self.out else None, on_frame, check_pending)
+                      self.out / "trace.log" if self.out else None, on_frames, check_pending)
         self.lockstep = ls
         # the scenario's firmware parameters, to both nodes, before anything moves
         req = db.get_message_by_name("ParamRequest")
@@ -314,9 +322,14 @@ class Simulation:
         start = bus.start
         cycle_s: list[float] = [start.s_m[0]]
         target_mm = sc.target_height_mm  # the scenario's: fixed for the run
+        halted_states = (NodeState.FAULT, NodeState.ESTOP)
+        timeout_s = sc.timeout_s
+        s_a0 = start.s_m[0]
         try:
-            while ls.time_s < sc.timeout_s:
+            while True:
                 t = ls.time_s
+                if not t < timeout_s:
+                    break
                 settled = state["node1"] in settled_states
                 if active and settled and t - last_sent_t > 0.5:
                     active = False
@@ -362,7 +375,7 @@ class Simulation:
                         self._node_event(what, n, simbus, bus, ls, params)
                     if len(simbus.peers) < 2:
                         simbus.accept_pending()
-                for s_, (signals, t_sent, tries) in list(unacked.items()):
+                for s_, (signals, t_sent, tries) in list(unacked.items()) if unacked else ():
                     if t - t_sent >= COMMAND_RETRY_S:
                         if tries >= COMMAND_TRIES or (injector is not None
                                                       and injector.host_silent(t)):
@@ -379,7 +392,9 @@ class Simulation:
                 if self.realtime:
                     time.sleep(sc.control.period_ms / 1000.0)
                 s_a = plant.ring_s(0)  # the full truth() only for the records
-                self.reached_mm = max(self.reached_mm, (s_a - start.s_m[0]) * 1e3)
+                reached = (s_a - s_a0) * 1e3
+                if reached > self.reached_mm:
+                    self.reached_mm = reached
                 a_open = plant.clamps[0].fraction < 1.0
                 if a_was_open and not a_open:
                     cycles += 1
@@ -392,7 +407,7 @@ class Simulation:
                         [float(v) for v in truth.p[0]], [float(v) for v in truth.p[1]],
                         [1.0 - f for f in truth.clamp_fraction],
                         [e * 1e3 for e in truth.centring_error_m], state["node1"].name))
-                halted = state["node1"] in (NodeState.FAULT, NodeState.ESTOP)
+                halted = state["node1"] in halted_states
                 if plant.fallen:
                     break
                 short = target_mm - self.reached_mm > 30.0

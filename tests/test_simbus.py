@@ -4,13 +4,15 @@ tick k inputs, SimTick(k) last), malformed elements counted, a silent node named
 
 from __future__ import annotations
 
+import random
 import socket
 import struct
 import threading
 
 import pytest
 
-from hil.runner import SIM_TICK, SimBus
+from hil import runner
+from hil.runner import SIM_TICK, TRACE_TICKS, LockStep, SimBus
 
 STEP_DONE_ID = {1: 0x7E1, 2: 0x7E2}
 HEARTBEAT_ID = {1: 0x081, 2: 0x082}
@@ -138,3 +140,91 @@ def test_a_client_for_another_bus_is_refused(bus: SimBus) -> None:
         bus.accept(1, timeout_s=1.0)
     wrong.join(5)
     assert wrong.error is not None and "expected open vcan0" in wrong.error
+
+
+class _FailingPlant:
+    """A plant that fails in its step ``fail_at``."""
+
+    def __init__(self, fail_at: int) -> None:
+        self.fail_at = fail_at
+        self.steps = 0
+
+    def inputs(self) -> list[tuple[int, bytes]]:
+        return [(0x720, bytes([self.steps & 0xFF] * 8))]
+
+    def apply(self, name: str, signals: dict[str, int]) -> None:
+        pass
+
+    def advance(self, dt_s: float) -> None:
+        self.steps += 1
+        if self.steps == self.fail_at:
+            raise RuntimeError("plant failed")
+
+
+def test_a_run_that_fails_leaves_the_trace_up_to_the_failing_tick(bus: SimBus,
+                                                                   tmp_path) -> None:
+    nodes = [FakeNode(bus.port, 1), FakeNode(bus.port, 2)]
+    for n in nodes:
+        n.start()
+    bus.accept(2, timeout_s=10)
+    trace = tmp_path / "trace.log"
+    fail_at = TRACE_TICKS * 2 + 5  # not a multiple of the ticks written at once
+    ls = LockStep(bus, _FailingPlant(fail_at), trace_path=trace)
+    with pytest.raises(RuntimeError, match="plant failed"):
+        try:
+            for _ in range(fail_at + 10):
+                ls.step()
+        finally:
+            ls.close()
+    ticks = [ln for ln in trace.read_text().splitlines() if f" {SIM_TICK:03X}#" in ln]
+    # every tick up to the failing one, in order, each with its simulated time
+    assert len(ticks) == fail_at
+    for k, ln in enumerate(ticks, start=1):
+        secs, usecs = divmod(k * 20_000, 1_000_000)
+        assert ln.startswith(f"({secs}.{usecs:06d}) vcan0 7E0#"), ln
+        assert struct.unpack("<II", bytes.fromhex(ln.split("#")[1]))[0] == k
+
+
+def test_the_short_way_for_the_nodes_form_parses_as_the_general_parse() -> None:
+    """Elements in the nodes' form, and the same with a character changed, dropped or doubled
+    or a byte's digits blanked: every one parses to the frame (or the malformed count) the
+    general parse gives."""
+    rng = random.Random(5)
+    alphabet = b"0123456789ABCDEFabcdefGx <>\t"
+    for _ in range(3000):
+        fid, n = rng.randrange(0x800), rng.randrange(9)
+        elem = bytearray(f"< send {fid:03X} {n}".encode()
+                         + b"".join(b" %02X" % rng.randrange(256) for _ in range(n)) + b" >")
+        if n and rng.random() < 0.2:  # a byte's two digits as spaces: length and spacing hold
+            k = 13 + 3 * rng.randrange(n)
+            elem[k:k + 2] = b"  "
+        for _ in range(rng.choice((0, 0, 1, 2))):
+            k = rng.randrange(len(elem) - 1)
+            op = rng.randrange(3)
+            if op == 0:
+                elem[k] = rng.choice(alphabet)
+            elif op == 1:
+                del elem[k]
+            else:
+                elem.insert(k, elem[k])
+        buf = bytes(elem) * 2  # the second time, the head is known
+        fast, general = _Node(), _Node()
+        frames: list[tuple[int, bytes]] = []
+        SimBus._parse(fast, buf, 0, frames)
+        expected = []
+        for part in buf.split(b">")[:-1]:
+            frame = runner._parse_send(general, part)
+            if frame is not None:
+                expected.append(frame)
+        assert frames == expected, buf
+        assert fast.malformed == general.malformed, buf
+
+
+class _Node:
+    """What the parse needs of a peer."""
+
+    def __init__(self) -> None:
+        self.buf = b""
+        self.malformed = 0
+        self.node = 0
+        self.addr = "test"

@@ -401,12 +401,10 @@ class Simulation:
                     cycle_s.append(s_a)
                 a_was_open = a_open
                 if ls.tick % 10 == 0:
-                    truth = plant.truth()
+                    legs, p_a, p_b, clamp, err = plant.record()
                     records.append(Record(
-                        t, [float(x) * 1e3 for x in truth.leg_lengths_m],
-                        [float(v) for v in truth.p[0]], [float(v) for v in truth.p[1]],
-                        [1.0 - f for f in truth.clamp_fraction],
-                        [e * 1e3 for e in truth.centring_error_m], state["node1"].name))
+                        t, [x * 1e3 for x in legs], p_a, p_b, [1.0 - f for f in clamp],
+                        [e * 1e3 for e in err], state["node1"].name))
                 halted = state["node1"] in halted_states
                 if plant.fallen:
                     break

@@ -189,6 +189,11 @@ def test_the_compiled_step_is_the_kernel_by_kernel_step_bit_for_bit(
     for f in ("holding", "clamp_fraction", "s_m", "centring_error_m", "gap_m", "fallen",
               "tick", "t_us"):
         assert getattr(ta, f) == getattr(tb, f), f
+    for pl, t in ((plants[0], ta), (plants[1], tb)):
+        legs, p_a, p_b, clamp, err = pl.record()
+        assert (legs, p_a, p_b, clamp, err) == (
+            t.leg_lengths_m.tolist(), t.p[0].tolist(), t.p[1].tolist(), t.clamp_fraction,
+            t.centring_error_m)
     sa, sb = plants[0].tick_state(), plants[1].tick_state()
     for f in dataclasses.fields(sa):
         va, vb = getattr(sa, f.name), getattr(sb, f.name)

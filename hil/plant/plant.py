@@ -957,6 +957,21 @@ class Plant:
             gap_m=self._gaps(), fallen=self.fallen,
         )
 
+    def record(self) -> tuple[list[float], list[float], list[float], tuple[float, float],
+                              tuple[float, float]]:
+        """What a run's plots record every few ticks, as Python floats (m): the leg lengths,
+        both ring centres, the clamps' closed fractions and the true centring errors (the
+        values of :meth:`truth`, without building all of it)."""
+        st = self._fast
+        if st is not None:
+            o = st.d["POSE"]
+            pose = st.D[o:o + 24].tolist()
+            p_a, p_b = pose[0:3], pose[12:15]
+        else:
+            p_a, p_b = self._rings[0].p.tolist(), self._rings[1].p.tolist()
+        return (self.legs.position_m.tolist(), p_a, p_b,
+                (self.clamps[0].fraction, self.clamps[1].fraction), self.centring_errors())
+
     def ring_s(self, r: int) -> float:
         """Centre-line parameter of ring ``r``'s section (``truth().s_m[r]``, without the rest
         of the truth)."""

@@ -6,8 +6,12 @@ its pose update), each a full HIL run (both firmware nodes, plant, oracles).
 ``climb.json``: per scenario and variant ``ascent_mm_per_s``, ``intervals_per_m``,
 ``ascent_share_of_bound`` (full cycles only), ``max_centring_error_mm``, ``result`` (against the
 scenario's expectations), and the real-time factor of each run.  Every shipped structure runs at
-its full height unless ``--height`` caps the climbs; ``default_scenario_realtime_factor`` is the
-default scenario's run with the default settings.
+its full height unless ``--height`` caps the climbs.
+
+``default_scenario_realtime_factor`` is the median of ``--rtf-runs`` (3) runs of the default
+scenario exactly as ``ringclimb sim`` runs it (trace and plots' records included), each value in
+``default_scenario_realtime_factor_runs``: this machine is a shared VM whose speed drifts by
+±15 % between minutes, so one run says little.
 """
 
 from __future__ import annotations
@@ -16,6 +20,8 @@ import argparse
 import dataclasses
 import json
 import logging
+import statistics
+import tempfile
 from pathlib import Path
 
 from hil.scenario import load_scenario
@@ -57,9 +63,21 @@ def climb_figures(scenarios: list[str], height_mm: float | None) -> dict[str, ob
             }
             log.info("%s %s: %s", name, variant, per[variant])
         out["scenarios"][name] = per  # type: ignore[index]
-    default = out["scenarios"].get(DEFAULT_SCENARIO)  # type: ignore[union-attr]
-    if default:
-        out["default_scenario_realtime_factor"] = default["beam_adaptive"]["realtime_factor"]
+    return out
+
+
+def default_realtime_factors(runs: int) -> list[float]:
+    """The real-time factor of ``runs`` runs of the default scenario as ``ringclimb sim`` does
+    them (trace written to a scratch folder)."""
+    sc = load_scenario(DEFAULT_SCENARIO)
+    out = []
+    for k in range(runs):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = Simulation(sc, Path(tmp), progress=False).run().report
+        if r["result"] != "pass":
+            raise RuntimeError(f"the default scenario failed in run {k + 1}: {r['result']}")
+        out.append(float(r["realtime_factor"]))
+        log.info("default scenario, run %d: real-time factor %.1f", k + 1, out[-1])
     return out
 
 
@@ -69,9 +87,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--height", type=float, default=None,
                     help="cap every climb at this many mm (default: full heights)")
     ap.add_argument("--scenarios", nargs="*", default=list(SCENARIOS))
+    ap.add_argument("--rtf-runs", type=int, default=3,
+                    help="runs of the default scenario for its real-time factor (0: none)")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     fig = climb_figures(args.scenarios, args.height)
+    if args.rtf_runs > 0:
+        rtf = default_realtime_factors(args.rtf_runs)
+        fig["default_scenario_realtime_factor"] = round(statistics.median(rtf), 1)
+        fig["default_scenario_realtime_factor_runs"] = rtf
     args.out.mkdir(parents=True, exist_ok=True)
     text = json.dumps(fig, indent=2)
     (args.out / "climb.json").write_text(text + "\n")

@@ -36,7 +36,7 @@ CASES: dict[str, tuple[dict, str | None, float, bool]] = {
     "node_restart": ({"at_s": 5.0, "duration_s": 1.0, "node": 1}, "21", 2.0, False),
     "node_power_loss": ({"at_s": 5.0, "duration_s": 3.0, "node": 2}, None, 3.0, True),
     "host_silent": ({"at_s": 3.0}, None, 0.0, True),
-    "leg_stall": ({"at_s": 4.0, "duration_s": 6.0, "leg": 2}, "6", 5.0, True),
+    "leg_stall": ({"at_s": 4.0, "duration_s": 6.0, "leg": 2}, "6", 0.2, True),
     "clamp_no_reach": ({"at_s": 2.0, "duration_s": 12.0, "ring": "B"}, "4", 10.0, True),
     "bump": ({"at_height_mm": 120.0, "magnitude_mm": 20.0, "length_mm": 80.0}, None, 0.0, True),
 }

@@ -829,6 +829,19 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
                           now, out);
             break;
         }
+        /* following error: a leg more than two steps and the tolerance behind its last
+         * command has stalled or lost its drive; stop before the others pull the free ring off
+         * its planned pose (the deadline below only catches what stays within this) */
+        for (int i = 0; i < RC_LEGS && in->legs_valid; ++i) {
+            if (rc_abs32(in->leg_um[i] - g->leg_cmd_um[i]) >
+                p->v[RC_P_LEG_SPEED_UM_S] * p->v[RC_P_CONTROL_PERIOD_MS] / 500 + tol) {
+                rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
+                break;
+            }
+        }
+        if (g->state == RC_GS_FAULT) {
+            break;
+        }
         rc_gait_interpolate(g, p);
         if (rc_legs_arrived(g, in, tol)) {
             if (g->state == RC_GS_HOLD) {

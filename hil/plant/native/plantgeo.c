@@ -139,6 +139,24 @@ static double cylinder_hit(const double *tube, const double *q, const double *D)
     return t >= 0.0 ? t : NAN;
 }
 
+/* The end of a Newton step of refine_hit: t + step, step = -g/dg (when dg < -0.05) clamped
+ * to ±1 cm, then max(·, 0). Every operation is monotone in g (dg < 0), so g ∈ [g_lo, g_hi]
+ * puts the result in [newton_end(t, g_lo, dg), newton_end(t, g_hi, dg)] (rounding included). */
+static double newton_end(double t, double g, double dg)
+{
+    double step = dg < -0.05 ? -g / dg : 0.0;
+    if (step > 0.01) {
+        step = 0.01;
+    } else if (step < -0.01) {
+        step = -0.01;
+    }
+    t = t + step;
+    if (t < 0.0) { /* np.maximum(t, 0): a NaN stays NaN */
+        t = 0.0;
+    }
+    return t;
+}
+
 static double refine_hit(const double *tube, const double *q, const double *D, double t,
                          int newton_steps)
 {
@@ -146,18 +164,7 @@ static double refine_hit(const double *tube, const double *q, const double *D, d
         double x[3] = {q[0] + t * D[0], q[1] + t * D[1], q[2] + t * D[2]};
         double u, rv[3], rho;
         radial(tube, x, &u, rv, &rho);
-        double g = rho - surface_radius(tube, u, rv);
-        double dg = dot3(rv, D) / rho;
-        double step = dg < -0.05 ? -g / dg : 0.0;
-        if (step > 0.01) {
-            step = 0.01;
-        } else if (step < -0.01) {
-            step = -0.01;
-        }
-        t = t + step;
-        if (t < 0.0) { /* np.maximum(t, 0): a NaN stays NaN */
-            t = 0.0;
-        }
+        t = newton_end(t, rho - surface_radius(tube, u, rv), dot3(rv, D) / rho);
     }
     return t;
 }
@@ -224,23 +231,6 @@ static double cone_rough_all(const double *tube, const double *q, const double *
     return best;
 }
 
-/* The last lines of refine_hit's loop body: t + step, step = -g/dg (when dg < -0.05) clamped
- * to ±1 cm, then max(·, 0). Every operation is monotone in g (dg < 0), so g ∈ [g_lo, g_hi]
- * puts the result in [newton_end(t, g_lo, dg), newton_end(t, g_hi, dg)] (rounding included). */
-static double newton_end(double t, double g, double dg)
-{
-    double step = dg < -0.05 ? -g / dg : 0.0;
-    if (step > 0.01) {
-        step = 0.01;
-    } else if (step < -0.01) {
-        step = -0.01;
-    }
-    t = t + step;
-    if (t < 0.0) {
-        t = 0.0;
-    }
-    return t;
-}
 
 #define PG_MAX_CONE_RAYS 512
 #define PG_MAX_MODES 256

@@ -443,6 +443,31 @@ static double cone_rough_pruned(const double *tube, const double *q, const doubl
     return best;
 }
 
+/* The cone's frame at apex q: the ray basis (axis b, ring normal z, their cross product), the
+ * radial decomposition of q, and the foot of the perpendicular onto the centre line with whether
+ * it lies inside the cone. */
+typedef struct {
+    double basis[9];
+    double u, rv[3], rho;
+    double foot[3];
+    int foot_in;
+} cone_frame_t;
+
+static void cone_frame(const double *tube, const double *q, const double *b, const double *z,
+                       double cos_half, cone_frame_t *c)
+{
+    const double basis[9] = {b[0], b[1], b[2], z[0], z[1], z[2], b[1] * z[2] - b[2] * z[1],
+                             b[2] * z[0] - b[0] * z[2], b[0] * z[1] - b[1] * z[0]};
+    for (int i = 0; i < 9; ++i) {
+        c->basis[i] = basis[i];
+    }
+    radial(tube, q, &c->u, c->rv, &c->rho);
+    for (int i = 0; i < 3; ++i) {
+        c->foot[i] = -c->rv[i] / c->rho;
+    }
+    c->foot_in = dot3(c->foot, b) >= cos_half;
+}
+
 #define PG_MAX_BOUNDARY 4096
 
 double pg_cone_range(const double *tube, const double *q, const double *b, const double *z,
@@ -450,12 +475,11 @@ double pg_cone_range(const double *tube, const double *q, const double *b, const
                      int n_boundary_rough, const double *boundary, int n_boundary,
                      double cos_half, int rough)
 {
-    double basis[9] = {b[0], b[1], b[2], z[0], z[1], z[2], b[1] * z[2] - b[2] * z[1],
-                       b[2] * z[0] - b[0] * z[2], b[0] * z[1] - b[1] * z[0]};
-    double u, rv[3], rho;
-    radial(tube, q, &u, rv, &rho);
-    double foot[3] = {-rv[0] / rho, -rv[1] / rho, -rv[2] / rho};
-    int foot_in = dot3(foot, b) >= cos_half;
+    cone_frame_t cf;
+    cone_frame(tube, q, b, z, cos_half, &cf);
+    const double *basis = cf.basis, *foot = cf.foot, *rv = cf.rv;
+    double u = cf.u, rho = cf.rho;
+    int foot_in = cf.foot_in;
     if (rough) {
         return cone_rough_pruned(tube, q, basis, foot, foot_in, interior, n_interior,
                                  boundary_rough, n_boundary_rough);
@@ -917,12 +941,8 @@ double pg_cone_range_all(const double *tube, const double *q, const double *b, c
         return pg_cone_range(tube, q, b, z, interior, n_interior, boundary_rough,
                              n_boundary_rough, boundary, n_boundary, cos_half, 0);
     }
-    double basis[9] = {b[0], b[1], b[2], z[0], z[1], z[2], b[1] * z[2] - b[2] * z[1],
-                       b[2] * z[0] - b[0] * z[2], b[0] * z[1] - b[1] * z[0]};
-    double u, rv[3], rho;
-    radial(tube, q, &u, rv, &rho);
-    double foot[3] = {-rv[0] / rho, -rv[1] / rho, -rv[2] / rho};
-    int foot_in = dot3(foot, b) >= cos_half;
-    return cone_rough_all(tube, q, basis, foot, foot_in, interior, n_interior, boundary_rough,
-                          n_boundary_rough);
+    cone_frame_t cf;
+    cone_frame(tube, q, b, z, cos_half, &cf);
+    return cone_rough_all(tube, q, cf.basis, cf.foot, cf.foot_in, interior, n_interior,
+                          boundary_rough, n_boundary_rough);
 }

@@ -97,6 +97,29 @@ def test_a_short_soak_is_safe(ringfw: Path, monkeypatch: pytest.MonkeyPatch) -> 
     assert totals["unrecovered"] == 0, [r for r in rows if r["outcome"] == "unrecovered"]
 
 
+def test_a_leg_that_stalls_while_a_ring_moves_stops_the_legs_before_contact(
+    ringfw: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Soak run 808 (seed 1): on the palm, leg 4 stalls while ring A moves (with sensor spikes
+    and a bump). Caught only at the motion's deadline, the other five legs pulled ring A onto the
+    trunk (−3.2 mm); the following-error check stops the legs within a few ticks."""
+    import random
+
+    from hil.soak import random_scenario
+
+    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
+    rng = random.Random(1)
+    for k in range(809):
+        sc = random_scenario(rng, k)
+    assert sc.name == "palm_trunk-soak808"
+    stall = next(f for f in sc.faults if f.kind == "leg_stall")
+    r = Simulation(sc, None, progress=False, auto_resume=True).run().report
+    assert r["collisions"] == 0 and r["falls"] == 0 and r["invariant_violations"] == []
+    hits = [f for f in r["faults"] if f["code"] == "6"]
+    assert hits and stall.at_s <= hits[0]["t_s"] <= stall.at_s + 2.0, r["faults"]
+    assert r["reached_height_mm"] >= sc.target_height_mm - 30.0
+
+
 def test_a_corrupted_ack_is_rejected_by_the_host_not_a_crash(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

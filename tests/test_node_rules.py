@@ -142,22 +142,22 @@ class Node:
         raise AssertionError("no status after three REPORT commands")
 
 
-@pytest.fixture
-def node1(ringfw: Path) -> Iterator[Node]:
-    n = Node(ringfw, 1, "sim")
+def _node(ringfw: Path, number: int) -> Iterator[Node]:
+    n = Node(ringfw, number, "sim")
     try:
         yield n
     finally:
         n.close()
+
+
+@pytest.fixture
+def node1(ringfw: Path) -> Iterator[Node]:
+    yield from _node(ringfw, 1)
 
 
 @pytest.fixture
 def node2(ringfw: Path) -> Iterator[Node]:
-    n = Node(ringfw, 2, "sim")
-    try:
-        yield n
-    finally:
-        n.close()
+    yield from _node(ringfw, 2)
 
 
 REJ_RANGE, REJ_STATE, REJ_TARGET, REJ_COUNTER = 4, 5, 7, 3

@@ -490,25 +490,25 @@ int pg_plant_frames(const int64_t *I, uint8_t *out, int size)
         uint8_t closed = travel == I[I_FULL_US], open = travel == 0;
         const int64_t *um = I + I_US_UM + 3 * r, *echo = I + I_US_ECHO + 3 * r;
         int rc_c, rc_u;
+/* ring r's SimClampIn and SimUltrasonic frames (node N = r + 1: the same signals) */
+#define PACK_RING_IO(N)                                                                        \
+    do {                                                                                       \
+        struct ringclimb_sim_clamp_in_##N##_t c = {                                            \
+            .pad_contact = pads, .closed_sw = closed, .open_sw = open, .tick_low = tick_low};  \
+        struct ringclimb_sim_ultrasonic_##N##_t u = {                                          \
+            .us1_um = (uint32_t)(echo[0] ? um[0] : 0),                                         \
+            .us2_um = (uint32_t)(echo[1] ? um[1] : 0),                                         \
+            .us3_um = (uint32_t)(echo[2] ? um[2] : 0), .echo1 = echo[0] != 0,                  \
+            .echo2 = echo[1] != 0, .echo3 = echo[2] != 0};                                     \
+        rc_c = ringclimb_sim_clamp_in_##N##_pack(out + n, &c, 2);                              \
+        rc_u = ringclimb_sim_ultrasonic_##N##_pack(out + n + 2, &u, 8);                        \
+    } while (0)
         if (r == 0) {
-            struct ringclimb_sim_clamp_in_n1_t c = {.pad_contact = pads, .closed_sw = closed,
-                                                     .open_sw = open, .tick_low = tick_low};
-            struct ringclimb_sim_ultrasonic_n1_t u = {
-                .us1_um = (uint32_t)(echo[0] ? um[0] : 0), .us2_um = (uint32_t)(echo[1] ? um[1] : 0),
-                .us3_um = (uint32_t)(echo[2] ? um[2] : 0), .echo1 = echo[0] != 0,
-                .echo2 = echo[1] != 0, .echo3 = echo[2] != 0};
-            rc_c = ringclimb_sim_clamp_in_n1_pack(out + n, &c, 2);
-            rc_u = ringclimb_sim_ultrasonic_n1_pack(out + n + 2, &u, 8);
+            PACK_RING_IO(n1);
         } else {
-            struct ringclimb_sim_clamp_in_n2_t c = {.pad_contact = pads, .closed_sw = closed,
-                                                     .open_sw = open, .tick_low = tick_low};
-            struct ringclimb_sim_ultrasonic_n2_t u = {
-                .us1_um = (uint32_t)(echo[0] ? um[0] : 0), .us2_um = (uint32_t)(echo[1] ? um[1] : 0),
-                .us3_um = (uint32_t)(echo[2] ? um[2] : 0), .echo1 = echo[0] != 0,
-                .echo2 = echo[1] != 0, .echo3 = echo[2] != 0};
-            rc_c = ringclimb_sim_clamp_in_n2_pack(out + n, &c, 2);
-            rc_u = ringclimb_sim_ultrasonic_n2_pack(out + n + 2, &u, 8);
+            PACK_RING_IO(n2);
         }
+#undef PACK_RING_IO
         if (rc_c != 2 || rc_u != 8) {
             return -1;
         }

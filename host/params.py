@@ -1,9 +1,9 @@
 """Parameter names and their CAN ids (ParamRequest.ParamId).
 
-This mirrors the table in ``firmware/src/rc_params.c`` (name, id); ``tests/test_canlink.py``
-checks the two agree whenever the C file is present.  The second half reads and writes the
-records of a node's non-volatile parameter store (``firmware/src/rc_nv.h``), independently of the
-firmware: ``tests/test_nv_params.py`` checks the two agree byte for byte.
+The table is ``protocol/params.toml`` (read by :mod:`protocol.params`), the same file the
+firmware's table is generated from; ``PARAM_IDS`` is its name → id map.  The second half reads
+and writes the records of a node's non-volatile parameter store (``firmware/src/rc_nv.h``),
+independently of the firmware: ``tests/test_nv_params.py`` checks the two agree byte for byte.
 """
 
 from __future__ import annotations
@@ -12,30 +12,9 @@ import struct
 
 from crc import Calculator, Crc16
 
-PARAM_IDS: dict[str, int] = {
-    "leg_min_um": 1,
-    "leg_max_um": 2,
-    "joint_angle_max_mdeg": 3,
-    "cond_max": 4,
-    "step_um": 5,
-    "step_min_um": 6,
-    "step_max_um": 7,
-    "step_adaptive": 8,
-    "centring_beam": 9,
-    "beam_half_angle_mdeg": 10,
-    "control_period_ms": 11,
-    "heartbeat_ms": 12,
-    "peer_timeout_ms": 13,
-    "clamp_timeout_ms": 14,
-    "leg_speed_um_s": 15,
-    "leg_tolerance_um": 16,
-    "sensor_min_um": 17,
-    "sensor_max_um": 18,
-    "fit_max_radius_um": 19,
-    "clearance_min_um": 20,
-    "centring_deadband_um": 21,
-    "steering": 22,
-}
+from protocol.params import param_ids
+
+PARAM_IDS: dict[str, int] = param_ids()
 
 
 def param_id(param: int | str, table: dict[str, int] | None = None) -> int:

@@ -1,21 +1,33 @@
-"""Generate the firmware's C pack/unpack code from ``protocol/ringclimb.dbc``.
+"""Generate every copy of a protocol fact from its one definition, and check the copies.
 
-Run ``python -m protocol.generate`` (or ``make protocol``) after editing the DBC and commit the
-files it writes into ``firmware/gen/``:
+Run ``python -m protocol.generate`` (or ``make protocol``) after editing ``ringclimb.dbc`` or
+``params.toml`` and commit the files it writes:
 
-* ``ringclimb.h`` / ``ringclimb.c``: cantools' ``generate_c_source`` output with floating point
-  disabled, post-processed for the freestanding firmware core (``-nostdinc -ffreestanding``,
-  only ``stdint.h``/``stdbool.h``/``stddef.h`` available, ``-mgeneral-regs-only``):
+* ``firmware/gen/ringclimb.h`` / ``ringclimb.c``: cantools' ``generate_c_source`` output of the
+  DBC with floating point disabled, post-processed for the freestanding firmware core
+  (``-nostdinc -ffreestanding``, only ``stdint.h``/``stdbool.h``/``stddef.h`` available,
+  ``-mgeneral-regs-only``):
 
   - the generator's date and version are removed, so the files only change with the DBC;
   - ``#include <string.h>`` is dropped and ``memset(p, 0, n)`` becomes a local static helper;
   - everything that uses floating point (cantools' ``*_is_in_phys_range(double)``) is left
     out; the raw-value ``*_is_in_range()`` checks stay.
 
-* ``ringclimb_e2e_ids.h``: the E2E data id, DBC length and counter tolerance of every
-  safety-relevant message (``#define``\\ s, an X-macro list and a ``static inline`` lookup).
+* ``firmware/gen/ringclimb_e2e_ids.h``: the E2E data id, DBC length and counter tolerance of
+  every safety-relevant message (``#define``\\ s, an X-macro list and a ``static inline`` lookup).
 
-``--check`` compares instead of writing and exits 1 when the committed files are stale.
+* ``firmware/gen/rc_proto_enums.h`` and ``protocol/enums.py``: the DBC's value tables (``VAL_``)
+  as C enums (the names the firmware uses: ``RC_ST_*``, ``RC_CMD_*``, ...) and as Python
+  ``IntEnum``\\ s, and the heartbeat's fault bits (the ``bitN NAME`` list of the comment of
+  ``Heartbeat.Faults``) as C constants and a Python ``IntFlag``. :data:`ENUMS` names each value
+  table; a value table without an entry there, or two signals of one entry with different
+  tables, stop the generator.
+
+* ``firmware/gen/rc_params_table.h``: the parameter table of ``protocol/params.toml``
+  (:mod:`protocol.params`): the ``RC_P_*`` indices and the ``RC_PARAM_TABLE`` X-macro that
+  ``firmware/src/rc_params.c`` expands into its table.
+
+``--check`` compares instead of writing and exits 1 when a committed file is stale.
 """
 
 from __future__ import annotations
@@ -25,7 +37,9 @@ import logging
 import re
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from cantools.database.can import Database
 from cantools.database.can.c_source import camel_to_snake_case
@@ -33,15 +47,25 @@ from cantools.database.can.c_source import generate as cantools_generate
 
 from protocol.db import DBC_PATH, E2E_COUNTER_BYTE, E2E_CRC_BYTE, e2e_table, load_database
 from protocol.db import protocol_version as dbc_protocol_version
+from protocol.params import PARAMS_PATH, ParamDef, load_params
 
 log = logging.getLogger(__name__)
 
 DATABASE_NAME = "ringclimb"
 REPO_ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_OUT = REPO_ROOT / "firmware" / "gen"
-FILES = ("ringclimb.h", "ringclimb.c", "ringclimb_e2e_ids.h")
+GEN_DIR = "firmware/gen"
+#: Every generated file, relative to the repository root.
+FILES = (
+    f"{GEN_DIR}/ringclimb.h",
+    f"{GEN_DIR}/ringclimb.c",
+    f"{GEN_DIR}/ringclimb_e2e_ids.h",
+    f"{GEN_DIR}/rc_proto_enums.h",
+    f"{GEN_DIR}/rc_params_table.h",
+    "protocol/enums.py",
+)
 
 _ORIGIN = "generated from protocol/ringclimb.dbc by protocol/generate.py (cantools); do not edit"
+_DBC_ORIGIN = "generated from protocol/ringclimb.dbc by protocol/generate.py; do not edit"
 
 _ZERO_HELPER = """\
 /* Added by protocol/generate.py: the freestanding core has no <string.h>. */
@@ -192,8 +216,293 @@ def _e2e_header(db: Database) -> str:
     return "\n".join(lines)
 
 
-def render(dbc: Path = DBC_PATH) -> dict[str, str]:
-    """File name → content of every generated file."""
+# ---------------------------------------------------------------------------- value tables
+
+
+@dataclass(frozen=True)
+class EnumSpec:
+    """The names of one DBC value table in C and Python.
+
+    ``signals`` are (message, signal) pairs; a message name without its node suffix stands for
+    every per-node copy (``Heartbeat`` = ``Heartbeat_N1`` and ``Heartbeat_N2``). All of them
+    must carry the same value table.
+    """
+
+    py_name: str
+    c_type: str
+    c_prefix: str
+    signals: tuple[tuple[str, str], ...]
+    doc: str
+
+
+#: Every value table of the DBC, in the order the generated files list them.
+ENUMS: tuple[EnumSpec, ...] = (
+    EnumSpec("NodeState", "rc_state_t", "RC_ST_",
+             (("Heartbeat", "State"), ("CommandAck", "State"), ("SimStepDone", "State")),
+             "Node states"),
+    EnumSpec("ClampState", "rc_clamp_t", "RC_CLAMP_",
+             (("Heartbeat", "Clamp"), ("ClampState", "State")), "Clamp states"),
+    EnumSpec("Role", "rc_role_t", "RC_ROLE_", (("Heartbeat", "Role"),), "Node roles"),
+    EnumSpec("Command", "rc_cmd_t", "RC_CMD_",
+             (("HostCommand", "Command"), ("CommandAck", "Command")), "Host commands"),
+    EnumSpec("Target", "rc_target_t", "RC_TGT_", (("HostCommand", "Target"),),
+             "Nodes a host command addresses"),
+    EnumSpec("AckResult", "rc_result_t", "RC_RES_", (("CommandAck", "Result"),),
+             "Command results"),
+    EnumSpec("ClampAction", "rc_clamp_req_t", "RC_CREQ_", (("ClampRequest", "Request"),),
+             "Clamp actions one node asks of the other"),
+    EnumSpec("ParamOp", "rc_param_op_t", "RC_POP_",
+             (("ParamRequest", "Op"), ("ParamReply", "Op")), "Parameter operations"),
+    EnumSpec("ParamStatus", "rc_param_status_t", "RC_PST_", (("ParamReply", "Status"),),
+             "Parameter access status"),
+    EnumSpec("RejectReason", "rc_reject_t", "RC_REJ_", (("Status", "LastReject"),),
+             "Reasons a received frame was rejected"),
+    EnumSpec("FaultCode", "rc_fault_code_t", "RC_FC_", (("FaultReport", "Code"),),
+             "Fault codes"),
+    EnumSpec("FitStatus", "rc_fit_status_t", "RC_FST_", (("Centring", "FitStatus"),),
+             "Centring fit results"),
+    EnumSpec("FitMethod", "rc_fit_method_t", "RC_FM_", (("Centring", "Method"),),
+             "Centring methods"),
+    EnumSpec("IkVerdict", "rc_ik_verdict_t", "RC_IKV_",
+             (("IkPose", "Verdict"), ("IkLegs", "Verdict")), "IK and contour check results"),
+    EnumSpec("PoseFrame", "rc_pose_frame_t", "RC_PF_", (("IkPose", "Frame"),),
+             "Frames of the pose fed to IK"),
+    EnumSpec("CentringIndex", "rc_centring_index_t", "RC_CIX_", (("Centring", "Index"),),
+             "Values of a centring set (multiplexer)"),
+    EnumSpec("IkPoseIndex", "rc_ik_pose_index_t", "RC_PIX_", (("IkPose", "Index"),),
+             "Values of an IK pose set (multiplexer)"),
+    EnumSpec("IkLegsIndex", "rc_ik_legs_index_t", "RC_LIX_", (("IkLegs", "Index"),),
+             "Values of an IK legs set (multiplexer)"),
+)
+
+#: The heartbeat's fault bits: their names are listed in the comment of this signal.
+FAULT_BITS_SIGNAL = ("Heartbeat", "Faults")
+FAULT_BITS_PY = "FaultBit"
+FAULT_BITS_PREFIX = "RC_FAULT_"
+_RE_FAULT_BIT = re.compile(r"\bbit(\d+) ([A-Z][A-Z0-9_]*)\b")
+_RE_NODE_SUFFIX = re.compile(r"_N[0-9]+$")
+_RE_VALUE_NAME = re.compile(r"[A-Z][A-Z0-9_]*")
+
+
+@dataclass(frozen=True)
+class ValueTable:
+    """One value table of the DBC with its names: value → name, ascending."""
+
+    spec: EnumSpec
+    values: tuple[tuple[int, str], ...]
+    where: tuple[str, ...]  # "Message.Signal" of every signal that carries it
+
+    @property
+    def signals(self) -> str:
+        """The signals that carry it, per-node messages named once (``Heartbeat.State``)."""
+        return ", ".join(f"{base}.{signal}" for base, signal in self.spec.signals)
+
+    @property
+    def dense(self) -> bool:
+        """The values are 0..n-1 (a lookup table can be indexed by them)."""
+        return [v for v, _ in self.values] == list(range(len(self.values)))
+
+
+def _base(message: str) -> str:
+    return _RE_NODE_SUFFIX.sub("", message)
+
+
+def _signal_sites(db: Database, base: str, signal: str) -> list[tuple[str, Any]]:
+    return [(f"{m.name}.{s.name}", s) for m in db.messages if _base(m.name) == base
+            for s in m.signals if s.name == signal]
+
+
+def value_tables(db: Database) -> tuple[ValueTable, ...]:
+    """The DBC's value tables as :data:`ENUMS` names them (checked: complete, consistent)."""
+    tables: list[ValueTable] = []
+    covered: set[str] = set()
+    for spec in ENUMS:
+        found: tuple[tuple[int, str], ...] | None = None
+        where: list[str] = []
+        for base, signal in spec.signals:
+            sites = _signal_sites(db, base, signal)
+            if not sites:
+                raise GenerateError(f"{spec.py_name}: no signal {base}.{signal} in the DBC")
+            for name, sig in sites:
+                if not sig.choices:
+                    raise GenerateError(f"{spec.py_name}: {name} has no value table")
+                values = tuple(sorted((int(k), str(v)) for k, v in sig.choices.items()))
+                if found is None:
+                    found = values
+                elif values != found:
+                    raise GenerateError(f"{spec.py_name}: {name} differs from {where[0]}")
+                where.append(name)
+        assert found is not None
+        for value, name in found:
+            if value < 0 or not _RE_VALUE_NAME.fullmatch(name):
+                raise GenerateError(f"{spec.py_name}: value {value} {name!r} (names are upper "
+                                    "case identifiers, values non-negative)")
+        if len({n for _, n in found}) != len(found):
+            raise GenerateError(f"{spec.py_name}: a name is used twice")
+        covered.update(where)
+        tables.append(ValueTable(spec, found, tuple(where)))
+    for msg in db.messages:
+        for sig in msg.signals:
+            if sig.choices and f"{msg.name}.{sig.name}" not in covered:
+                raise GenerateError(f"{msg.name}.{sig.name}: a value table without names in "
+                                    "protocol.generate.ENUMS")
+    py_names = [t.spec.py_name for t in tables] + [FAULT_BITS_PY]
+    if len(set(py_names)) != len(py_names):
+        raise GenerateError("two value tables with one Python name")
+    return tuple(tables)
+
+
+def fault_bits(db: Database) -> tuple[tuple[int, str], ...]:
+    """(bit, name) of the heartbeat's fault bits, from the ``bitN NAME`` list of its comment."""
+    found: tuple[tuple[int, str], ...] | None = None
+    first = ""
+    for name, sig in _signal_sites(db, *FAULT_BITS_SIGNAL):
+        bits = tuple((int(b), n) for b, n in _RE_FAULT_BIT.findall(sig.comment or ""))
+        if not bits:
+            raise GenerateError(f"{name}: no 'bitN NAME' list in its comment")
+        if [b for b, _ in bits] != sorted({b for b, _ in bits}) or \
+                len({n for _, n in bits}) != len(bits) or bits[-1][0] >= sig.length:
+            raise GenerateError(f"{name}: fault bits must be distinct, ascending, in the signal")
+        if found is None:
+            found, first = bits, name
+        elif bits != found:
+            raise GenerateError(f"{name}: fault bits differ from {first}")
+    if found is None:
+        raise GenerateError(f"no signal {'.'.join(FAULT_BITS_SIGNAL)} in the DBC")
+    return found
+
+
+def _enums_header(db: Database) -> str:
+    guard = "RC_PROTO_ENUMS_H"
+    lines = [
+        "/**",
+        " * @file rc_proto_enums.h",
+        " *",
+        f" * @brief The DBC's value tables and fault bits as C constants, {_DBC_ORIGIN}.",
+        " *",
+        " * One enum per value table (protocol.generate.ENUMS names them); a table whose values",
+        " * are 0..n-1 also has its count (*_COUNT), e.g. for name tables indexed by the value.",
+        " */",
+        "",
+        f"#ifndef {guard}",
+        f"#define {guard}",
+        "",
+    ]
+    for table in value_tables(db):
+        spec = table.spec
+        lines.append(f"/* {spec.doc} (DBC {table.signals}). */")
+        lines.append("typedef enum {")
+        lines += [f"    {spec.c_prefix}{name} = {value}," for value, name in table.values]
+        lines.append(f"}} {spec.c_type};")
+        if table.dense:
+            lines.append(f"#define {spec.c_prefix}COUNT ({len(table.values)}u)")
+        lines.append("")
+    sites = ".".join(FAULT_BITS_SIGNAL)
+    lines.append(f"/* Active-fault bits (DBC {sites}: the bit list of its comment). */")
+    lines.append("enum {")
+    lines += [f"    {FAULT_BITS_PREFIX}{name} = 1u << {bit}," for bit, name in fault_bits(db)]
+    lines += ["};", "", f"#endif /* {guard} */", ""]
+    return "\n".join(lines)
+
+
+def _enums_module(db: Database) -> str:
+    lines = [
+        '"""Python names for the DBC value tables (``VAL_``) and the heartbeat\'s fault bits.',
+        "",
+        "Generated from ``protocol/ringclimb.dbc`` by ``protocol/generate.py``; do not edit: run",
+        "``python -m protocol.generate`` (``make protocol``) after changing the DBC. The",
+        "firmware's constants (``firmware/gen/rc_proto_enums.h``) come from the same tables.",
+        '"""',
+        "",
+        "from __future__ import annotations",
+        "",
+        "import enum",
+        "",
+    ]
+    tables = value_tables(db)
+    for table in tables:
+        lines += [
+            "",
+            f"class {table.spec.py_name}(enum.IntEnum):",
+            f'    """{table.spec.doc} ({table.signals})."""',
+            "",
+        ]
+        lines += [f"    {name} = {value}" for value, name in table.values]
+        lines.append("")
+    sites = ".".join(FAULT_BITS_SIGNAL)
+    lines += [
+        "",
+        f"class {FAULT_BITS_PY}(enum.IntFlag):",
+        f'    """Active-fault bits ({sites})."""',
+        "",
+    ]
+    lines += [f"    {name} = 1 << {bit}" for bit, name in fault_bits(db)]
+    lines += [
+        "",
+        "",
+        "#: (message name without node suffix, signal) → enum, for decoding and the tests.",
+        "SIGNAL_ENUMS: dict[tuple[str, str], type[enum.IntEnum]] = {",
+    ]
+    for table in tables:
+        lines += [f'    ("{base}", "{signal}"): {table.spec.py_name},'
+                  for base, signal in table.spec.signals]
+    lines += ["}", ""]
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------- parameters
+
+_PARAMS_ORIGIN = "generated from protocol/params.toml by protocol/generate.py; do not edit"
+
+
+def _c_int(value: int) -> str:
+    return "(-2147483647 - 1)" if value == -(2**31) else str(value)
+
+
+def _params_header(params: Sequence[ParamDef]) -> str:
+    guard = "RC_PARAMS_TABLE_H"
+    width = max(len(p.c_index) for p in params)
+    lines = [
+        "/**",
+        " * @file rc_params_table.h",
+        " *",
+        f" * @brief The node's parameter table, {_PARAMS_ORIGIN}.",
+        " *",
+        " * A parameter's CAN id (ParamRequest.ParamId) is its index + 1 (rc_param_id); values are",
+        " * int32 in the unit the name carries. RC_PARAM_TABLE(X) lists every parameter in index",
+        " * order as X(index, name, min, max, default); rc_params.c expands it into its table.",
+        " */",
+        "",
+        f"#ifndef {guard}",
+        f"#define {guard}",
+        "",
+        "typedef enum {",
+    ]
+    lines += [f"    {p.c_index + ' = ' + str(p.index) + ',':<{width + 6}} /* id {p.id} */"
+              for p in params]
+    lines += [
+        "    RC_PARAM_COUNT",
+        "} rc_param_index_t;",
+        "",
+        "/* X(index, name, min, max, default), each after what it means [unit]. */",
+        "#define RC_PARAM_TABLE(X) \\",
+    ]
+    for p in params:
+        unit = f" [{p.unit}]" if p.unit else ""
+        lines += [
+            f"    /* {p.doc}{unit} */ \\",
+            f'    X({p.c_index}, "{p.name}", {_c_int(p.min)}, {_c_int(p.max)}, '
+            f"{_c_int(p.default)}) \\",
+        ]
+    lines += ["", f"#endif /* {guard} */", ""]
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------- files
+
+
+def render(dbc: Path = DBC_PATH, params: Path = PARAMS_PATH) -> dict[str, str]:
+    """Path relative to the repository root → content, for every generated file."""
     db = load_database(dbc)
     header, source, _fuzzer, _fuzzer_mk = cantools_generate(
         db,
@@ -203,31 +512,36 @@ def render(dbc: Path = DBC_PATH) -> dict[str, str]:
         f"{DATABASE_NAME}_fuzzer.c",
         floating_point_numbers=False,
     )
-    return {
-        f"{DATABASE_NAME}.h": _fix_header(header),
-        f"{DATABASE_NAME}.c": _fix_source(source),
-        "ringclimb_e2e_ids.h": _e2e_header(db),
+    files = {
+        f"{GEN_DIR}/{DATABASE_NAME}.h": _fix_header(header),
+        f"{GEN_DIR}/{DATABASE_NAME}.c": _fix_source(source),
+        f"{GEN_DIR}/ringclimb_e2e_ids.h": _e2e_header(db),
+        f"{GEN_DIR}/rc_proto_enums.h": _enums_header(db),
+        f"{GEN_DIR}/rc_params_table.h": _params_header(load_params(params)),
+        "protocol/enums.py": _enums_module(db),
     }
+    assert tuple(files) == FILES
+    return files
 
 
-def write(out_dir: Path = DEFAULT_OUT, dbc: Path = DBC_PATH) -> list[Path]:
-    """Generate into ``out_dir``; returns the paths written (unchanged files are not touched)."""
-    out_dir.mkdir(parents=True, exist_ok=True)
+def write(root: Path = REPO_ROOT, dbc: Path = DBC_PATH, params: Path = PARAMS_PATH) -> list[Path]:
+    """Generate under ``root``; returns the paths written (unchanged files are not touched)."""
     written: list[Path] = []
-    for name, text in render(dbc).items():
-        path = out_dir / name
+    for name, text in render(dbc, params).items():
+        path = root / name
         if path.exists() and path.read_text(encoding="utf-8") == text:
             continue
+        path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text, encoding="utf-8")
         written.append(path)
     return written
 
 
-def stale(out_dir: Path = DEFAULT_OUT, dbc: Path = DBC_PATH) -> list[str]:
-    """Names of generated files that are missing or differ from a fresh generation."""
+def stale(root: Path = REPO_ROOT, dbc: Path = DBC_PATH, params: Path = PARAMS_PATH) -> list[str]:
+    """Generated files under ``root`` that are missing or differ from a fresh generation."""
     bad: list[str] = []
-    for name, text in render(dbc).items():
-        path = out_dir / name
+    for name, text in render(dbc, params).items():
+        path = root / name
         if not path.exists() or path.read_text(encoding="utf-8") != text:
             bad.append(name)
     return bad
@@ -237,18 +551,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m protocol.generate", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--dbc", type=Path, default=DBC_PATH, help="DBC file")
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory")
+    parser.add_argument("--params", type=Path, default=PARAMS_PATH, help="parameter table")
+    parser.add_argument("--root", type=Path, default=REPO_ROOT,
+                        help="directory the generated paths are relative to (the repository)")
     parser.add_argument("--check", action="store_true",
-                        help="only check that the files in --out are up to date")
+                        help="only check that the files under --root are up to date")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    if args.check:
-        bad = stale(args.out, args.dbc)
-        for name in bad:
-            log.error("stale: %s (run python -m protocol.generate)", args.out / name)
-        return 1 if bad else 0
-    for path in write(args.out, args.dbc):
-        log.info("wrote %s", path)
+    try:
+        if args.check:
+            bad = stale(args.root, args.dbc, args.params)
+            for name in bad:
+                log.error("stale: %s (run python -m protocol.generate)", args.root / name)
+            return 1 if bad else 0
+        for path in write(args.root, args.dbc, args.params):
+            log.info("wrote %s", path)
+    except (GenerateError, ValueError) as exc:
+        log.error("%s", exc)
+        return 2
     return 0
 
 

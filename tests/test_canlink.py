@@ -22,7 +22,6 @@ from host import cli
 from host.canlink import CanLink, resolve_bus_config
 from host.link import CommandRefusedError, LinkTimeoutError, ParamError
 from host.monitor import Monitor, MonitorOptions
-from host.params import PARAM_IDS
 from host.telemetry import CentringResult, Heartbeat, IkLegs, IkPose, TelemetryDecoder
 from protocol import E2EReceiver, E2ESender, Verdict, database, protect_bytes
 from protocol.enums import (
@@ -455,15 +454,6 @@ def test_bus_config_resolution(monkeypatch: pytest.MonkeyPatch) -> None:
     assert cfg["interface"] == "socketcand" and cfg["port"] == 5
     with pytest.raises(can.CanInterfaceNotImplementedError):
         resolve_bus_config("nonsense")
-
-
-def test_param_table_mirrors_firmware() -> None:
-    src = ROOT / "firmware" / "src" / "rc_params.c"
-    if not src.exists():
-        pytest.skip("firmware parameter table not present")
-    # the table's entries in order; a parameter's CAN id is its index + 1 (rc_param_id)
-    names = re.findall(r'\[RC_P_\w+\]\s*=\s*\{\s*"(\w+)",', src.read_text())
-    assert {name: k + 1 for k, name in enumerate(names)} == PARAM_IDS
 
 
 # ---------------------------------------------------------------------- CLI and monitor

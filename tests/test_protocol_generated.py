@@ -100,7 +100,7 @@ def test_generated_files_are_fresh(tmp_path: Path) -> None:
     gen.write(tmp_path)
     stale = []
     for name in gen.FILES:
-        committed = GEN / name
+        committed = ROOT / name
         fresh = (tmp_path / name).read_text(encoding="utf-8")
         if not committed.exists() or committed.read_text(encoding="utf-8") != fresh:
             stale.append(name)
@@ -110,7 +110,9 @@ def test_generated_files_are_fresh(tmp_path: Path) -> None:
 
 def test_generated_code_has_no_float_or_libc() -> None:
     for name in gen.FILES:
-        text = (GEN / name).read_text(encoding="utf-8")
+        if not name.startswith(f"{gen.GEN_DIR}/"):
+            continue
+        text = (ROOT / name).read_text(encoding="utf-8")
         for word in ("double", "float ", "memset", "memcpy", "#include <string.h>",
                      "#include <math.h>"):
             assert word not in text, (name, word)
@@ -267,7 +269,7 @@ def test_e2e_ids_header_matches_dbc(clib: ctypes.CDLL) -> None:
 
 def test_generate_check_command(tmp_path: Path) -> None:
     assert gen.main(["--check"]) == 0
-    assert gen.main(["--check", "--out", str(tmp_path)]) == 1
-    assert gen.main(["--out", str(tmp_path)]) == 0
-    assert gen.main(["--check", "--out", str(tmp_path)]) == 0
+    assert gen.main(["--check", "--root", str(tmp_path)]) == 1
+    assert gen.main(["--root", str(tmp_path)]) == 0
+    assert gen.main(["--check", "--root", str(tmp_path)]) == 0
     assert gen.write(tmp_path) == []  # unchanged files are not rewritten

@@ -6,38 +6,16 @@
 
 #include "rc_robot.h"
 
-typedef enum {
-    RC_P_LEG_MIN_UM = 0,
-    RC_P_LEG_MAX_UM,
-    RC_P_JOINT_ANGLE_MAX_MDEG,
-    RC_P_COND_MAX,
-    RC_P_STEP_UM,
-    RC_P_STEP_MIN_UM,
-    RC_P_STEP_MAX_UM,
-    RC_P_STEP_ADAPTIVE,
-    RC_P_CENTRING_BEAM,
-    RC_P_BEAM_HALF_ANGLE_MDEG,
-    RC_P_CONTROL_PERIOD_MS,
-    RC_P_HEARTBEAT_MS,
-    RC_P_PEER_TIMEOUT_MS,
-    RC_P_CLAMP_TIMEOUT_MS,
-    RC_P_LEG_SPEED_UM_S,
-    RC_P_LEG_TOLERANCE_UM,
-    RC_P_SENSOR_MIN_UM,
-    RC_P_SENSOR_MAX_UM,
-    RC_P_FIT_MAX_RADIUS_UM,
-    RC_P_CLEARANCE_MIN_UM,
-    RC_P_CENTRING_DEADBAND_UM,
-    RC_P_STEERING,
-    RC_PARAM_COUNT
-} rc_param_index_t;
+/* The table itself (indices RC_P_*, RC_PARAM_COUNT, and RC_PARAM_TABLE: name, range, default
+ * and meaning of each parameter) is generated from protocol/params.toml. */
+#include "rc_params_table.h"
 
 typedef struct {
     const char *name;
     int32_t min;
     int32_t max;
     int32_t def;
-} rc_param_def_t; /* what each parameter means: the comments of the table in rc_params.c */
+} rc_param_def_t; /* what each parameter means: protocol/params.toml */
 
 typedef struct {
     int32_t v[RC_PARAM_COUNT];

@@ -9,6 +9,7 @@ leg feedback and ultrasonic readings)."""
 
 from __future__ import annotations
 
+import ctypes as ct
 import dataclasses
 import math
 import struct
@@ -311,6 +312,35 @@ def test_the_compiled_input_latch_judges_and_decodes_as_the_runner(nat: native.N
             Verdict.WRONG_SEQUENCE} <= set(verdicts)
     assert None not in raw.setpoints_10um
     assert raw.take_raw(0x123, b"\x00") == -1  # not a plant input
+
+
+def test_what_python_packs_is_where_c_reads_it(nat: native.Native) -> None:
+    """The arrays Python packs for the C code (a local tube, the input latch) put each value at
+    the offset the C code reads it from (PG_*, E_*, as the library reports them); the step
+    state's offsets are checked whenever one is set up (pg_step_layout)."""
+    lib = nat.lib
+    for fn in (lib.pg_tube_layout, lib.pg_bus_offsets):
+        fn.argtypes, fn.restype = [ct.c_void_p, ct.c_int], ct.c_int
+    out = np.zeros(16, dtype=np.int64)
+    assert lib.pg_tube_layout(out.ctypes.data, len(out)) == 12
+    c0, t0, k0, n1, n2, r0, dr0, s0, kk, smooth, n_modes, modes = out[:12].tolist()
+    for kind in ("straight_tube", "palm_trunk"):
+        tube = STRUCTURE_KINDS[kind]().local_tube(1.0)
+        packed = nat.tube(tube)
+        bark = native.bark_modes(tube.structure)
+        assert packed is not None and bark is not None
+        arr = packed[0]
+        for off, vec in ((c0, tube.c0), (t0, tube.t0), (k0, tube.k0), (n1, tube.n1),
+                         (n2, tube.n2)):
+            assert np.array_equal(arr[off:off + 3], vec), (kind, off)
+        assert [arr[r0], arr[dr0], arr[s0], arr[kk], arr[smooth], arr[n_modes]] == [
+            tube.r0, tube.dr0, tube.s0, tube._kk, float(tube.smooth_cylinder), bark.shape[1]]
+        assert np.array_equal(arr[modes:], bark.ravel()) and (kind == "straight_tube") == (
+            bark.shape[1] == 0)
+    latch = native.InputLatch
+    assert lib.pg_bus_offsets(out.ctypes.data, len(out)) == 7
+    assert out[:7].tolist() == [latch.SP, latch.HAVE, latch.ENABLE, latch.RELEASE, latch.MSG,
+                                latch.MSG_WIDTH, latch.MSG + 4 * latch.MSG_WIDTH]
 
 
 def test_the_python_reference_runs_when_asked(nat: native.Native) -> None:

@@ -36,6 +36,7 @@
 #define PG_MODES 21
 
 int pg_abi_version(void);
+int pg_tube_layout(int64_t *out, int n);
 void pg_signed_distance(const double *tube, const double *x, int n, int bark, double *out);
 void pg_ray_hit(const double *tube, const double *q, int q_per_ray, const double *D, int n,
                 int newton_steps, double *out);
@@ -55,6 +56,19 @@ int pg_fk_solve(const double *base, const double *moving, double rho, const doub
                 int *iterations, double *residual);
 
 int pg_abi_version(void) { return 3; }
+
+/* The packed tube's offsets PG_C0 .. PG_MODES in that order (the tests compare them with what
+ * hil/plant/native.py packs); returns how many. */
+int pg_tube_layout(int64_t *out, int n)
+{
+    static const int64_t layout[] = {PG_C0, PG_T0, PG_K0, PG_N1,     PG_N2,     PG_R0,
+                                     PG_DR0, PG_S0, PG_KK, PG_SMOOTH, PG_NMODES, PG_MODES};
+    int m = (int)(sizeof layout / sizeof layout[0]);
+    for (int i = 0; i < m && i < n; ++i) {
+        out[i] = layout[i];
+    }
+    return m;
+}
 
 static inline double dot3(const double *a, const double *b)
 {

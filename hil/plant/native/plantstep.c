@@ -93,6 +93,7 @@ int pg_plant_step_10um(double *D, int64_t *I, int64_t dt_us, int has_setpoints, 
 int pg_plant_frames(const int64_t *I, uint8_t *out, int size);
 int pg_plant_all_hold(double *D, int64_t *I, double lo, double hi, double deadband);
 int pg_bus_layout(void);
+int pg_bus_offsets(int64_t *out, int n);
 int pg_bus_take(int64_t *E, int fid, const uint8_t *data, int len);
 
 /* The offsets, in the order hil/plant/native.py lists them (StepLayout). */
@@ -566,6 +567,19 @@ enum {
 };
 
 int pg_bus_layout(void) { return E_SIZE; }
+
+/* The latch's offsets E_SP, E_HAVE, E_ENABLE, E_RELEASE, E_MSG, E_MSG_WIDTH, E_SIZE (the tests
+ * compare them with hil.plant.native.InputLatch); returns how many. */
+int pg_bus_offsets(int64_t *out, int n)
+{
+    static const int64_t layout[] = {E_SP, E_HAVE, E_ENABLE, E_RELEASE, E_MSG, E_MSG_WIDTH,
+                                     E_SIZE};
+    int m = (int)(sizeof layout / sizeof layout[0]);
+    for (int i = 0; i < m && i < n; ++i) {
+        out[i] = layout[i];
+    }
+    return m;
+}
 
 /* One node output for the plant: the E2E check (length, CRC, counter: hil.simcodec.
  * FastE2EReceiver's verdicts, by the firmware's rc_e2e_rx_check), then the signals into the

@@ -2,7 +2,7 @@
 
 The library path comes from ``RINGCLIMB_CORE`` (the test build sets it to the sanitizer build),
 else ``build/host/libringcore.so`` under the project root.  Struct layouts mirror
-``firmware/src/rc_*.h``; a mismatch shows up at once in the golden-vector tests.
+``firmware/src/rc_*.h``; ``tests/test_facts.py`` compares them with the C layouts.
 """
 
 from __future__ import annotations

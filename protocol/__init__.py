@@ -1,7 +1,10 @@
-"""The ringclimb CAN protocol: the DBC, end-to-end protection and the C generator.
+"""The ringclimb CAN protocol: the DBC, the parameter table, end-to-end protection and the
+generator.
 
-``protocol/ringclimb.dbc`` defines every frame; Python encodes and decodes it with cantools
-(:func:`database`), the firmware uses C generated from it (:mod:`protocol.generate`).
+``protocol/ringclimb.dbc`` defines every frame and value table; Python encodes and decodes it
+with cantools (:func:`database`), its value tables are :mod:`protocol.enums`, the firmware uses
+C generated from it (:mod:`protocol.generate`). ``protocol/params.toml`` defines the node's
+parameters (:mod:`protocol.params`; the firmware's table is generated from it too).
 Safety-relevant frames are E2E protected (:mod:`protocol.e2e`, definition in README.md).
 """
 

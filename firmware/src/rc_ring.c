@@ -485,15 +485,15 @@ static void rc_ring_start_pose(rc_node_t *node)
 static uint8_t rc_fault_code(rc_gait_fault_t f)
 {
     switch (f) {
-    case RC_GF_CLAMP_TIMEOUT: return 4u;
-    case RC_GF_PEER_TIMEOUT: return 1u;
-    case RC_GF_LEG_TRACKING: return 6u;
-    case RC_GF_CENTRING: return 2u;
-    case RC_GF_IK: return 8u;
-    case RC_GF_PATH_FULL: return 8u;
-    case RC_GF_HOMING: return 8u;
-    case RC_GF_POSE_UNKNOWN: return 21u;
-    default: return 0u;
+    case RC_GF_CLAMP_TIMEOUT: return RINGCLIMB_FAULT_REPORT_N1_CODE_CLAMP_TIMEOUT_CHOICE;
+    case RC_GF_PEER_TIMEOUT: return RINGCLIMB_FAULT_REPORT_N1_CODE_PEER_TIMEOUT_CHOICE;
+    case RC_GF_LEG_TRACKING: return RINGCLIMB_FAULT_REPORT_N1_CODE_LEG_TRACKING_CHOICE;
+    case RC_GF_CENTRING: return RINGCLIMB_FAULT_REPORT_N1_CODE_SENSOR_NO_ECHO_CHOICE;
+    case RC_GF_IK:
+    case RC_GF_PATH_FULL:
+    case RC_GF_HOMING: return RINGCLIMB_FAULT_REPORT_N1_CODE_IK_UNREACHABLE_CHOICE;
+    case RC_GF_POSE_UNKNOWN: return RINGCLIMB_FAULT_REPORT_N1_CODE_POSE_UNKNOWN_CHOICE;
+    default: return RINGCLIMB_FAULT_REPORT_N1_CODE_NONE_CHOICE;
     }
 }
 

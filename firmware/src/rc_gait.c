@@ -690,28 +690,29 @@ static void rc_gait_track_fixed(rc_gait_t *g, const rc_gait_in_t *in)
     g->fix_dy_um += (int32_t)rc_div_round((int64_t)in->centring_dy_um[fixed] - g->fix_dy_um, n);
 }
 
-void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
-                  rc_gait_out_t *out)
+/* ---------------------------------------------------------------- the step, state by state */
+
+/* The measured legs, the first time they are known: the setpoints start where the legs are. */
+static void rc_gait_take_legs(rc_gait_t *g, const rc_gait_in_t *in)
 {
-    const rc_params_t *p = cfg->params;
+    if (g->legs_initialised || !in->legs_valid) {
+        return;
+    }
+    for (int i = 0; i < RC_LEGS; ++i) {
+        g->leg_cmd_um[i] = in->leg_um[i];
+        g->leg_target_um[i] = in->leg_um[i];
+    }
+    g->legs_initialised = true;
+}
+
+/* A new job or a stop from the node, before the current state's work. */
+static void rc_gait_command(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
+                            rc_gait_out_t *out)
+{
     uint32_t now = in->now_ms;
-    out->new_interval = false;
-    out->fault_raised = false;
-    if (!g->legs_initialised && in->legs_valid) {
-        for (int i = 0; i < RC_LEGS; ++i) {
-            g->leg_cmd_um[i] = in->leg_um[i];
-            g->leg_target_um[i] = in->leg_um[i];
-        }
-        g->legs_initialised = true;
-    }
-    rc_gait_track_fixed(g, in);
-    if (g->pose_unknown && g->state == RC_GS_IDLE) {
-        rc_gait_fault(g, RC_GF_POSE_UNKNOWN, now, out);
-    }
-    /* commands */
     if (in->command == RC_CMD_ESTOP) {
         if (g->state == RC_GS_MOVE || g->state == RC_GS_HOLD) {
-            g->pose_lost = !rc_legs_arrived(g, in, p->v[RC_P_LEG_TOLERANCE_UM]);
+            g->pose_lost = !rc_legs_arrived(g, in, cfg->params->v[RC_P_LEG_TOLERANCE_UM]);
         }
         for (int i = 0; i < RC_LEGS; ++i) { /* hold where the legs are */
             if (in->legs_valid) {
@@ -742,204 +743,239 @@ void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in
             }
         }
     }
+}
 
-    if (g->state == RC_GS_IDLE && g->recover_pending) {
-        rc_gait_begin_recovery(g, cfg, now, out);
+/* RELEASE: the free ring opens, only with the other confirmed closed. */
+static void rc_gait_on_release(rc_gait_t *g, const rc_params_t *p, const rc_gait_in_t *in,
+                               rc_gait_out_t *out)
+{
+    uint32_t now = in->now_ms;
+    if (in->clamp[rc_other(g->free)] != RC_CLAMP_CLOSED_CONFIRMED) {
+        /* the interlock: never open the free ring without the other confirmed closed */
+        if (now - g->t_state_ms > (uint32_t)p->v[RC_P_PEER_TIMEOUT_MS]) {
+            rc_gait_fault(g, RC_GF_PEER_TIMEOUT, now, out);
+        }
+        return;
     }
+    if (in->clamp[g->free] == RC_CLAMP_OPEN && g->job == RC_CMD_RESUME) {
+        rc_gait_set_deadline(g, p, now);
+        g->settle_until_ms = UINT32_MAX; /* marker: clamp after this move */
+        rc_gait_enter(g, RC_GS_MOVE, now);
+    } else if (in->clamp[g->free] == RC_CLAMP_OPEN) {
+        g->settle_seq = in->centring_seq[g->free];
+        g->settle_until_ms = now + RC_GAIT_SETTLE_MS;
+        rc_gait_enter(g, RC_GS_SETTLE, now);
+    } else if (now - g->t_state_ms > (uint32_t)p->v[RC_P_CLAMP_TIMEOUT_MS]) {
+        rc_gait_fault(g, RC_GF_CLAMP_TIMEOUT, now, out);
+    }
+}
 
-    uint32_t clamp_to = (uint32_t)p->v[RC_P_CLAMP_TIMEOUT_MS];
-    uint32_t peer_to = (uint32_t)p->v[RC_P_PEER_TIMEOUT_MS];
+/* SETTLE: a centring measured after the last motion plans the next interval (homing: the next
+ * sub-step of the stored path); the phase ends when no step is left. */
+static void rc_gait_on_settle(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
+                              rc_gait_out_t *out)
+{
+    uint32_t now = in->now_ms;
+    bool phase_over = false;
+    bool moved;
+    if (g->job == RC_CMD_HOME) {
+        moved = rc_gait_plan_home(g, cfg, in, out);
+        phase_over = !moved && g->state != RC_GS_FAULT;
+    } else {
+        bool fresh = in->centring_valid[g->free] &&
+                     in->centring_seq[g->free] - g->settle_seq >= 2u && now >= g->settle_until_ms;
+        if (fresh && in->centring_code[g->free] == RC_OK &&
+            !rc_gait_plausible(in->centring_dx_um[g->free], in->centring_dy_um[g->free])) {
+            /* an outlier (a spike, a stuck sensor): wait for the next result */
+            g->outliers++;
+            g->settle_seq = in->centring_seq[g->free] - 1u;
+            fresh = false;
+        }
+        if (!fresh || in->centring_code[g->free] != RC_OK) {
+            if (now - g->t_state_ms > RC_GAIT_SETTLE_TIMEOUT_MS) {
+                rc_gait_fault(g, RC_GF_CENTRING, now, out);
+            }
+            return;
+        }
+        moved = rc_gait_plan(g, cfg, in, out, &phase_over);
+    }
+    if (g->state == RC_GS_FAULT) {
+        return;
+    }
+    if (moved) {
+        g->phase_intervals++;
+        rc_gait_enter(g, RC_GS_MOVE, now);
+        if (phase_over) {
+            g->settle_until_ms = UINT32_MAX; /* marker: the phase ends after this move */
+        }
+    } else if (phase_over) {
+        rc_gait_enter(g, RC_GS_CLAMP, now);
+    }
+}
+
+/* MOVE and HOLD: the legs travel to the interval's lengths (HOLD: stopping, then the free ring
+ * clamps). */
+static void rc_gait_on_move(rc_gait_t *g, const rc_params_t *p, const rc_gait_in_t *in,
+                            rc_gait_out_t *out)
+{
+    uint32_t now = in->now_ms;
     int32_t tol = p->v[RC_P_LEG_TOLERANCE_UM];
     rc_ring_t other = rc_other(g->free);
-    switch (g->state) {
-    case RC_GS_IDLE:
-    case RC_GS_STOPPED:
-    case RC_GS_FAULT:
-        break;
-    case RC_GS_RELEASE:
-        if (in->clamp[other] != RC_CLAMP_CLOSED_CONFIRMED) {
-            /* the interlock: never open the free ring without the other confirmed closed */
-            if (now - g->t_state_ms > peer_to) {
-                rc_gait_fault(g, RC_GF_PEER_TIMEOUT, now, out);
-            }
-            break;
+    if (in->clamp[other] != RC_CLAMP_CLOSED_CONFIRMED ||
+        (in->clamp[g->free] != RC_CLAMP_OPEN && !g->hold_closing)) {
+        /* the holding ring is no longer confirmed closed, or the free ring is not open: no
+         * leg may move (the fault holds them, in rc_gait_step; resume finishes the interval
+         * once the clamps are confirmed again) */
+        rc_gait_fault(g, in->clamp[other] == RC_CLAMP_UNKNOWN ||
+                             in->clamp[g->free] == RC_CLAMP_UNKNOWN
+                         ? RC_GF_PEER_TIMEOUT
+                         : RC_GF_CLAMP_TIMEOUT,
+                      now, out);
+        return;
+    }
+    /* following error: a leg more than two steps and the tolerance behind its last
+     * command has stalled or lost its drive; stop before the others pull the free ring off
+     * its planned pose (the deadline below only catches what stays within this) */
+    for (int i = 0; i < RC_LEGS && in->legs_valid; ++i) {
+        if (rc_abs32(in->leg_um[i] - g->leg_cmd_um[i]) >
+            p->v[RC_P_LEG_SPEED_UM_S] * p->v[RC_P_CONTROL_PERIOD_MS] / 500 + tol) {
+            rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
+            return;
         }
-        if (in->clamp[g->free] == RC_CLAMP_OPEN && g->job == RC_CMD_RESUME) {
-            rc_gait_set_deadline(g, p, now);
-            g->settle_until_ms = UINT32_MAX; /* marker: clamp after this move */
-            rc_gait_enter(g, RC_GS_MOVE, now);
-        } else if (in->clamp[g->free] == RC_CLAMP_OPEN) {
+    }
+    rc_gait_interpolate(g, p);
+    if (rc_legs_arrived(g, in, tol)) {
+        if (g->state == RC_GS_HOLD) {
+            if (!g->hold_closing) {
+                g->hold_closing = true;
+                g->t_state_ms = now; /* the clamp timeout runs from here */
+            }
+            if (in->clamp[g->free] == RC_CLAMP_CLOSED_CONFIRMED &&
+                in->clamp[other] == RC_CLAMP_CLOSED_CONFIRMED) {
+                g->pose_lost = false; /* the legs finished their motion */
+                g->job = RC_CMD_NONE;
+                rc_gait_enter(g, RC_GS_STOPPED, now);
+            }
+            return; /* outputs close the free clamp while holding */
+        }
+        bool ends = g->settle_until_ms == UINT32_MAX ||
+                    (g->job == RC_CMD_HOME && g->home_substeps_left == 0u);
+        if (ends) {
+            rc_gait_enter(g, RC_GS_CLAMP, now);
+        } else {
             g->settle_seq = in->centring_seq[g->free];
             g->settle_until_ms = now + RC_GAIT_SETTLE_MS;
             rc_gait_enter(g, RC_GS_SETTLE, now);
-        } else if (now - g->t_state_ms > clamp_to) {
-            rc_gait_fault(g, RC_GF_CLAMP_TIMEOUT, now, out);
         }
-        break;
-    case RC_GS_SETTLE: {
-        bool phase_over = false;
-        bool moved;
-        if (g->job == RC_CMD_HOME) {
-            moved = rc_gait_plan_home(g, cfg, in, out);
-            phase_over = !moved && g->state != RC_GS_FAULT;
-        } else {
-            bool fresh = in->centring_valid[g->free] &&
-                         in->centring_seq[g->free] - g->settle_seq >= 2u &&
-                         now >= g->settle_until_ms;
-            if (fresh && in->centring_code[g->free] == RC_OK &&
-                !rc_gait_plausible(in->centring_dx_um[g->free], in->centring_dy_um[g->free])) {
-                /* an outlier (a spike, a stuck sensor): wait for the next result */
-                g->outliers++;
-                g->settle_seq = in->centring_seq[g->free] - 1u;
-                fresh = false;
-            }
-            if (!fresh || in->centring_code[g->free] != RC_OK) {
-                if (now - g->t_state_ms > RC_GAIT_SETTLE_TIMEOUT_MS) {
-                    rc_gait_fault(g, RC_GF_CENTRING, now, out);
-                }
-                break;
-            }
-            moved = rc_gait_plan(g, cfg, in, out, &phase_over);
-        }
-        if (g->state == RC_GS_FAULT) {
-            break;
-        }
-        if (moved) {
-            g->phase_intervals++;
-            rc_gait_enter(g, RC_GS_MOVE, now);
-            if (phase_over) {
-                g->settle_until_ms = UINT32_MAX; /* marker: the phase ends after this move */
-            }
-        } else if (phase_over) {
-            rc_gait_enter(g, RC_GS_CLAMP, now);
-        }
-        break;
+    } else if (now > g->t_deadline_ms) {
+        rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
     }
-    case RC_GS_MOVE:
-    case RC_GS_HOLD:
-        if (in->clamp[other] != RC_CLAMP_CLOSED_CONFIRMED ||
-            (in->clamp[g->free] != RC_CLAMP_OPEN && !g->hold_closing)) {
-            /* the holding ring is no longer confirmed closed, or the free ring is not open: no
-             * leg may move (the fault holds them, below; resume finishes the interval once the
-             * clamps are confirmed again) */
-            rc_gait_fault(g, in->clamp[other] == RC_CLAMP_UNKNOWN ||
-                                 in->clamp[g->free] == RC_CLAMP_UNKNOWN
-                             ? RC_GF_PEER_TIMEOUT
-                             : RC_GF_CLAMP_TIMEOUT,
-                          now, out);
-            break;
-        }
-        /* following error: a leg more than two steps and the tolerance behind its last
-         * command has stalled or lost its drive; stop before the others pull the free ring off
-         * its planned pose (the deadline below only catches what stays within this) */
-        for (int i = 0; i < RC_LEGS && in->legs_valid; ++i) {
-            if (rc_abs32(in->leg_um[i] - g->leg_cmd_um[i]) >
-                p->v[RC_P_LEG_SPEED_UM_S] * p->v[RC_P_CONTROL_PERIOD_MS] / 500 + tol) {
-                rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
-                break;
-            }
-        }
-        if (g->state == RC_GS_FAULT) {
-            break;
-        }
-        rc_gait_interpolate(g, p);
-        if (rc_legs_arrived(g, in, tol)) {
-            if (g->state == RC_GS_HOLD) {
-                if (!g->hold_closing) {
-                    g->hold_closing = true;
-                    g->t_state_ms = now; /* the clamp timeout runs from here */
-                }
-                if (in->clamp[g->free] == RC_CLAMP_CLOSED_CONFIRMED &&
-                    in->clamp[other] == RC_CLAMP_CLOSED_CONFIRMED) {
-                    g->pose_lost = false; /* the legs finished their motion */
-                    g->job = RC_CMD_NONE;
-                    rc_gait_enter(g, RC_GS_STOPPED, now);
-                }
-                break; /* outputs close the free clamp while holding */
-            }
-            bool ends = g->settle_until_ms == UINT32_MAX ||
-                        (g->job == RC_CMD_HOME && g->home_substeps_left == 0u);
-            if (ends) {
-                rc_gait_enter(g, RC_GS_CLAMP, now);
-            } else {
-                g->settle_seq = in->centring_seq[g->free];
-                g->settle_until_ms = now + RC_GAIT_SETTLE_MS;
-                rc_gait_enter(g, RC_GS_SETTLE, now);
-            }
-        } else if (now > g->t_deadline_ms) {
-            rc_gait_fault(g, RC_GF_LEG_TRACKING, now, out);
-        }
-        if (g->state == RC_GS_HOLD && g->hold_closing && now - g->t_state_ms > clamp_to) {
+    if (g->state == RC_GS_HOLD && g->hold_closing &&
+        now - g->t_state_ms > (uint32_t)p->v[RC_P_CLAMP_TIMEOUT_MS]) {
+        rc_gait_fault(g, RC_GF_CLAMP_TIMEOUT, now, out);
+    }
+}
+
+/* CLAMP: the free ring closes; once it holds, the phase is over and the next one begins (or the
+ * job ends). */
+static void rc_gait_on_clamp(rc_gait_t *g, const rc_params_t *p, const rc_gait_in_t *in,
+                             rc_gait_out_t *out)
+{
+    uint32_t now = in->now_ms;
+    if (in->clamp[g->free] != RC_CLAMP_CLOSED_CONFIRMED) {
+        if (now - g->t_state_ms > (uint32_t)p->v[RC_P_CLAMP_TIMEOUT_MS]) {
             rc_gait_fault(g, RC_GF_CLAMP_TIMEOUT, now, out);
         }
-        break;
-    case RC_GS_CLAMP:
-        if (in->clamp[g->free] != RC_CLAMP_CLOSED_CONFIRMED) {
-            if (now - g->t_state_ms > clamp_to) {
-                rc_gait_fault(g, RC_GF_CLAMP_TIMEOUT, now, out);
-            }
-            break;
-        }
-        /* the free ring holds: the phase is over */
-        if (g->job == RC_CMD_RESUME) {
-            g->pose_lost = false;
+        return;
+    }
+    /* the free ring holds: the phase is over */
+    if (g->job == RC_CMD_RESUME) {
+        g->pose_lost = false;
+        g->job = RC_CMD_NONE;
+        rc_gait_enter(g, RC_GS_IDLE, now);
+        return;
+    }
+    g->idle_phases = g->phase_intervals == 0u ? g->idle_phases + 1u : 0u;
+    if (g->idle_phases >= 2u && g->job != RC_CMD_HOME) {
+        rc_gait_fault(g, RC_GF_IK, now, out); /* neither ring can take a step */
+        return;
+    }
+    if (g->job == RC_CMD_HOME) {
+        if (g->path_len == 0u) {
             g->job = RC_CMD_NONE;
             rc_gait_enter(g, RC_GS_IDLE, now);
-            break;
+            return;
         }
-        g->idle_phases = g->phase_intervals == 0u ? g->idle_phases + 1u : 0u;
-        if (g->idle_phases >= 2u && g->job != RC_CMD_HOME) {
-            rc_gait_fault(g, RC_GF_IK, now, out); /* neither ring can take a step */
-            break;
-        }
-        if (g->job == RC_CMD_HOME) {
-            if (g->path_len == 0u) {
-                g->job = RC_CMD_NONE;
-                rc_gait_enter(g, RC_GS_IDLE, now);
-                break;
-            }
-            g->path_len--;
-            rc_gait_load(&g->path_pose[g->path_len], &g->home_goal);
-            rc_gait_start_phase(g, (rc_ring_t)g->path_ring[g->path_len], now);
-            g->home_substeps_left = rc_gait_home_substeps(g, p);
-            break;
-        }
-        {
-            bool trailing = g->free != rc_gait_leading(g);
-            if (trailing) {
-                g->cycles++;
-                if (rc_abs32(g->progress_um[g->free]) + p->v[RC_P_STEP_MIN_UM] > g->target_um) {
-                    g->job = RC_CMD_NONE;
-                    rc_gait_enter(g, RC_GS_IDLE, now);
-                    break;
-                }
-            }
-            if (g->path_len >= RC_GAIT_PATH_MAX) {
-                rc_gait_fault(g, RC_GF_PATH_FULL, now, out);
-                break;
-            }
-            rc_gait_start_phase(g, other, now);
-        }
-        break;
-    default:
-        break;
+        g->path_len--;
+        rc_gait_load(&g->path_pose[g->path_len], &g->home_goal);
+        rc_gait_start_phase(g, (rc_ring_t)g->path_ring[g->path_len], now);
+        g->home_substeps_left = rc_gait_home_substeps(g, p);
+        return;
     }
-    /* Record the start pose of every sensor-guided phase when it begins (for homing). */
-    if (g->state == RC_GS_RELEASE && g->t_state_ms == now && g->job != RC_CMD_HOME &&
+    if (g->free != rc_gait_leading(g)) { /* the trailing ring holds: a cycle is complete */
+        g->cycles++;
+        if (rc_abs32(g->progress_um[g->free]) + p->v[RC_P_STEP_MIN_UM] > g->target_um) {
+            g->job = RC_CMD_NONE;
+            rc_gait_enter(g, RC_GS_IDLE, now);
+            return;
+        }
+    }
+    if (g->path_len >= RC_GAIT_PATH_MAX) {
+        rc_gait_fault(g, RC_GF_PATH_FULL, now, out);
+        return;
+    }
+    rc_gait_start_phase(g, rc_other(g->free), now);
+}
+
+/* Record the start pose of every sensor-guided phase when it begins (for homing). */
+static void rc_gait_record_phase(rc_gait_t *g, uint32_t now_ms)
+{
+    if (g->state == RC_GS_RELEASE && g->t_state_ms == now_ms && g->job != RC_CMD_HOME &&
         g->job != RC_CMD_NONE && g->job != RC_CMD_RESUME && g->path_len < RC_GAIT_PATH_MAX) {
         g->path_ring[g->path_len] = (uint8_t)g->free;
         rc_gait_store(&g->pose_ba, &g->path_pose[g->path_len]);
         g->path_len++;
     }
+}
+
+/* A fault was raised: it holds the legs where they are; if they were still on their way the
+ * pose is not known (resume finishes the interval). */
+static void rc_gait_hold_on_fault(rc_gait_t *g, const rc_params_t *p, const rc_gait_in_t *in)
+{
+    if (!rc_legs_arrived(g, in, p->v[RC_P_LEG_TOLERANCE_UM])) {
+        g->pose_lost = true;
+    }
+    for (int i = 0; i < RC_LEGS; ++i) {
+        g->leg_cmd_um[i] = in->leg_um[i];
+    }
+}
+
+void rc_gait_step(rc_gait_t *g, const rc_gait_cfg_t *cfg, const rc_gait_in_t *in,
+                  rc_gait_out_t *out)
+{
+    const rc_params_t *p = cfg->params;
+    out->new_interval = false;
+    out->fault_raised = false;
+    rc_gait_take_legs(g, in);
+    rc_gait_track_fixed(g, in);
+    if (g->pose_unknown && g->state == RC_GS_IDLE) {
+        rc_gait_fault(g, RC_GF_POSE_UNKNOWN, in->now_ms, out);
+    }
+    rc_gait_command(g, cfg, in, out);
+    if (g->state == RC_GS_IDLE && g->recover_pending) {
+        rc_gait_begin_recovery(g, cfg, in->now_ms, out);
+    }
+    switch (g->state) {
+    case RC_GS_RELEASE: rc_gait_on_release(g, p, in, out); break;
+    case RC_GS_SETTLE: rc_gait_on_settle(g, cfg, in, out); break;
+    case RC_GS_MOVE:
+    case RC_GS_HOLD: rc_gait_on_move(g, p, in, out); break;
+    case RC_GS_CLAMP: rc_gait_on_clamp(g, p, in, out); break;
+    default: break; /* IDLE, STOPPED, FAULT: until a command */
+    }
+    rc_gait_record_phase(g, in->now_ms);
     if (out->fault_raised && in->legs_valid) {
-        /* every fault holds the legs where they are; if they were still on their way the pose
-         * is not known (resume finishes the interval) */
-        if (!rc_legs_arrived(g, in, tol)) {
-            g->pose_lost = true;
-        }
-        for (int i = 0; i < RC_LEGS; ++i) {
-            g->leg_cmd_um[i] = in->leg_um[i];
-        }
+        rc_gait_hold_on_fault(g, p, in);
     }
     g->node_state = rc_gait_node_state(g);
     rc_gait_outputs(g, in, out);

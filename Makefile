@@ -28,7 +28,12 @@ TEST_SRC   := $(sort $(wildcard firmware/test/*.c))
 CORE_HDR   := $(wildcard firmware/src/*.h) $(wildcard firmware/gen/*.h) $(wildcard firmware/test/*.h)
 POSIX_SRC  := $(sort $(wildcard firmware/port/posix/*.c))
 POSIX_HDR  := $(wildcard firmware/port/posix/*.h)
-POSIX_FLAGS:= $(WARN) -D_GNU_SOURCE -Ifirmware/src -Ifirmware/gen -Ifirmware/port/posix
+POSIX_FLAGS:= $(WARN) -D_GNU_SOURCE -Ifirmware/src -Ifirmware/gen -Ifirmware/port/posix \
+              -Ifirmware/port/sim
+# The simulation's I/O frames (one implementation of the core's rc_io.h), shared by the POSIX
+# and the Cortex-M4 ports: freestanding like the core, built with the core's flags.
+SIM_SRC    := $(sort $(wildcard firmware/port/sim/*.c))
+SIM_HDR    := $(wildcard firmware/port/sim/*.h)
 
 .PHONY: all venv firmware firmware-host firmware-san test test-fast bench demo lint clean distclean
 
@@ -60,8 +65,8 @@ CORE_OBJ_HOST := $(patsubst %.c,$(HOST_DIR)/obj/%.o,$(CORE_SRC))
 CORE_OBJ_PIC  := $(patsubst %.c,$(HOST_DIR)/pic/%.o,$(CORE_SRC) $(TEST_SRC))
 CORE_OBJ_SAN  := $(patsubst %.c,$(SAN_DIR)/obj/%.o,$(CORE_SRC))
 TEST_OBJ_SAN  := $(patsubst %.c,$(SAN_DIR)/obj/%.o,$(TEST_SRC))
-POSIX_OBJ_HOST:= $(patsubst %.c,$(HOST_DIR)/obj/%.o,$(POSIX_SRC))
-POSIX_OBJ_SAN := $(patsubst %.c,$(SAN_DIR)/obj/%.o,$(POSIX_SRC))
+POSIX_OBJ_HOST:= $(patsubst %.c,$(HOST_DIR)/obj/%.o,$(POSIX_SRC) $(SIM_SRC))
+POSIX_OBJ_SAN := $(patsubst %.c,$(SAN_DIR)/obj/%.o,$(POSIX_SRC) $(SIM_SRC))
 
 define core_rules
 $(HOST_DIR)/obj/firmware/$(1)/%.o: firmware/$(1)/%.c $(CORE_HDR) Makefile
@@ -78,12 +83,20 @@ $(eval $(call core_rules,src))
 $(eval $(call core_rules,gen))
 $(eval $(call core_rules,test))
 
-$(HOST_DIR)/obj/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) Makefile
+$(HOST_DIR)/obj/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) $(SIM_HDR) \
+                                         Makefile
 	@mkdir -p $(@D)
 	$(CC) $(POSIX_FLAGS) $(OPT) -c $< -o $@
-$(SAN_DIR)/obj/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) Makefile
+$(SAN_DIR)/obj/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) $(SIM_HDR) \
+                                        Makefile
 	@mkdir -p $(@D)
 	$(CC) $(POSIX_FLAGS) $(SAN) -c $< -o $@
+$(HOST_DIR)/obj/firmware/port/sim/%.o: firmware/port/sim/%.c $(CORE_HDR) $(SIM_HDR) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CORE_FLAGS) -Ifirmware/port/sim $(X86_NOFP) $(OPT) -c $< -o $@
+$(SAN_DIR)/obj/firmware/port/sim/%.o: firmware/port/sim/%.c $(CORE_HDR) $(SIM_HDR) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CORE_FLAGS) -Ifirmware/port/sim $(X86_NOFP) $(SAN) -c $< -o $@
 
 $(HOST_DIR)/ringfw: $(CORE_OBJ_HOST) $(POSIX_OBJ_HOST)
 	$(CC) $^ -o $@

@@ -38,7 +38,7 @@ CM4_HOT      := rc_fixed rc_vec rc_fit rc_ik rc_pose
 CM4_BASE     := $(CORE_FLAGS) $(CM4_ARCH) -g -ffunction-sections -fdata-sections \
                 -fstack-usage -fcallgraph-info=su
 CM4_CFLAGS   := $(CM4_BASE) $(CM4_OPT)
-CM4_PFLAGS   := $(CM4_CFLAGS) -I$(CM4_PORT)
+CM4_PFLAGS   := $(CM4_CFLAGS) -I$(CM4_PORT) -Ifirmware/port/sim
 CM4_LDFLAGS  := $(CM4_ARCH) -nostdlib -nostartfiles -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
                 -T $(CM4_PORT)/mps2-an386.ld
 CM4_LIBS     := -lgcc
@@ -59,10 +59,15 @@ CM4_CORE_OBJ := $(patsubst %.c,$(CM4_DIR)/obj/%.o,$(CORE_SRC))
 CM4_TEST_OBJ := $(patsubst %.c,$(CM4_DIR)/obj/%.o,$(TEST_SRC))
 CM4_COMMON   := startup rc_cm4_clock rc_cm4 rc_semihost rc_cm4_libc
 CM4_COMMON_OBJ := $(addprefix $(CM4_DIR)/obj/$(CM4_PORT)/,$(addsuffix .o,$(CM4_COMMON)))
-CM4_NODE_OBJ := $(CM4_CORE_OBJ) $(CM4_COMMON_OBJ) $(CM4_DIR)/obj/$(CM4_PORT)/node_main.o
+# the simulation's I/O frames (firmware/port/sim, shared with the POSIX port): the node's I/O in
+# the node and replay images
+CM4_SIM_OBJ  := $(patsubst %.c,$(CM4_DIR)/obj/%.o,$(SIM_SRC))
+CM4_NODE_OBJ := $(CM4_CORE_OBJ) $(CM4_COMMON_OBJ) $(CM4_SIM_OBJ) \
+                $(CM4_DIR)/obj/$(CM4_PORT)/node_main.o
 CM4_KV_OBJ   := $(CM4_CORE_OBJ) $(CM4_TEST_OBJ) $(CM4_COMMON_OBJ) \
                 $(CM4_DIR)/obj/$(CM4_PORT)/kernels_main.o
-CM4_RP_OBJ   := $(CM4_CORE_OBJ) $(CM4_COMMON_OBJ) $(CM4_DIR)/obj/$(CM4_PORT)/replay_main.o
+CM4_RP_OBJ   := $(CM4_CORE_OBJ) $(CM4_COMMON_OBJ) $(CM4_SIM_OBJ) \
+                $(CM4_DIR)/obj/$(CM4_PORT)/replay_main.o
 CM4_IMAGES   := $(CM4_DIR)/ringcore.elf $(CM4_DIR)/kernels.elf $(CM4_DIR)/replay.elf
 
 .PHONY: firmware-cortex-m4 target-if-present test-target bench-target
@@ -79,11 +84,16 @@ $(CM4_DIR)/obj/firmware/gen/%.o: firmware/gen/%.c $(CORE_HDR) mk/cortex-m4.mk
 $(CM4_DIR)/obj/firmware/test/%.o: firmware/test/%.c $(CORE_HDR) mk/cortex-m4.mk
 	@mkdir -p $(@D)
 	$(ARM_CC) $(CM4_CFLAGS) -c $< -o $@
+# the simulation's I/O: frame handling like the core's protocol code, built for size
+$(CM4_DIR)/obj/firmware/port/sim/%.o: firmware/port/sim/%.c $(CORE_HDR) $(SIM_HDR) mk/cortex-m4.mk
+	@mkdir -p $(@D)
+	$(ARM_CC) $(CM4_BASE) -Ifirmware/port/sim $(CM4_OPT_SIZE) -c $< -o $@
 # the port's mem* must not be turned back into calls to themselves
 $(CM4_DIR)/obj/$(CM4_PORT)/rc_cm4_libc.o: $(CM4_PORT)/rc_cm4_libc.c mk/cortex-m4.mk
 	@mkdir -p $(@D)
 	$(ARM_CC) $(CM4_PFLAGS) -fno-tree-loop-distribute-patterns -c $< -o $@
-$(CM4_DIR)/obj/$(CM4_PORT)/%.o: $(CM4_PORT)/%.c $(CORE_HDR) $(CM4_PORT_HDR) mk/cortex-m4.mk
+$(CM4_DIR)/obj/$(CM4_PORT)/%.o: $(CM4_PORT)/%.c $(CORE_HDR) $(CM4_PORT_HDR) $(SIM_HDR) \
+                                 mk/cortex-m4.mk
 	@mkdir -p $(@D)
 	$(ARM_CC) $(CM4_PFLAGS) -c $< -o $@
 $(CM4_DIR)/obj/$(CM4_PORT)/%.o: $(CM4_PORT)/%.S $(CM4_PORT_HDR) mk/cortex-m4.mk
@@ -110,7 +120,8 @@ $(CM4_DIR)/kernels.elf: $(CM4_KV_OBJ) $(CM4_PORT)/mps2-an386.ld
 # What the firmware does not use (fails the build): see check_symbols.sh.
 $(CM4_DIR)/symbols.txt: $(CM4_IMAGES) $(CM4_PORT)/check_symbols.sh
 	NM=$(ARM_NM) OBJDUMP=$(ARM_OBJDUMP) sh $(CM4_PORT)/check_symbols.sh \
-	  $(CM4_CORE_OBJ) -- $(CM4_TEST_OBJ) $(CM4_COMMON_OBJ) $(CM4_DIR)/obj/$(CM4_PORT)/*_main.o \
+	  $(CM4_CORE_OBJ) -- $(CM4_TEST_OBJ) $(CM4_COMMON_OBJ) $(CM4_SIM_OBJ) \
+	  $(CM4_DIR)/obj/$(CM4_PORT)/*_main.o \
 	  -- $(CM4_IMAGES) > $@.tmp
 	@mv $@.tmp $@
 	@tail -n 1 $@

@@ -25,10 +25,11 @@ FUZZ_SAN         := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-
 FUZZ_CORE_FLAGS  := $(CORE_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer-no-link
 FUZZ_POSIX_FLAGS := $(POSIX_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer-no-link
 FUZZ_H_FLAGS     := $(WARN) -D_GNU_SOURCE -Ifirmware/src -Ifirmware/gen -Ifirmware/port/posix \
-                    -I$(FUZZ_SRC) $(FUZZ_SAN) -fsanitize=fuzzer-no-link
+                    -Ifirmware/port/sim -I$(FUZZ_SRC) $(FUZZ_SAN) -fsanitize=fuzzer-no-link
 FUZZ_OBJ         := $(FUZZ_DIR)/obj
 FUZZ_CORE_OBJ    := $(patsubst %.c,$(FUZZ_OBJ)/%.o,$(CORE_SRC))
-FUZZ_POSIX_OBJ   := $(FUZZ_OBJ)/firmware/port/posix/sc_proto.o $(FUZZ_OBJ)/firmware/port/posix/can_io.o
+FUZZ_POSIX_OBJ   := $(FUZZ_OBJ)/firmware/port/posix/sc_proto.o $(FUZZ_OBJ)/firmware/port/posix/can_io.o \
+                    $(patsubst %.c,$(FUZZ_OBJ)/%.o,$(SIM_SRC))
 FUZZ_BINS        := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_HARNESSES))
 # libFuzzer options for every run: inputs up to 4 KiB, a hang is an input that runs 10 s
 FUZZ_OPTS        := -max_len=4096 -timeout=10 -rss_limit_mb=1024 -print_final_stats=1
@@ -59,8 +60,11 @@ $(FUZZ_OBJ)/firmware/gen/%.o: firmware/gen/%.c $(CORE_HDR) mk/fuzz.mk
 $(FUZZ_OBJ)/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) mk/fuzz.mk
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_POSIX_FLAGS) -c $< -o $@
+$(FUZZ_OBJ)/firmware/port/sim/%.o: firmware/port/sim/%.c $(CORE_HDR) $(SIM_HDR) mk/fuzz.mk
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CORE_FLAGS) -Ifirmware/port/sim -c $< -o $@
 $(FUZZ_OBJ)/$(FUZZ_SRC)/%.o: $(FUZZ_SRC)/%.c $(FUZZ_SRC)/fuzz_common.h $(CORE_HDR) $(POSIX_HDR) \
-                             mk/fuzz.mk
+                             $(SIM_HDR) mk/fuzz.mk
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_H_FLAGS) -c $< -o $@
 

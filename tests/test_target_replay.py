@@ -170,12 +170,15 @@ def test_painted_stack_within_the_static_bound(
     build_dir: Path, replays: dict[int, rp.NodeReplay]
 ) -> None:
     """The painted high-water mark of node 1 (the gait master: IK with the guard) is at most the
-    call-graph bound of rc_node_rx plus the replay loop's frame, and near it: the replay went
-    down the deepest chain."""
+    call-graph bound of rc_sim_io_rx (every received frame: the simulation I/O and SimTick to
+    the node's I/O and control step, the rest to rc_node_rx) plus the replay loop's frame, and
+    near it: the replay went down the deepest chain."""
     lib = tgt.asm_frames(build_dir / "replay.lst", ["__aeabi_uldivmod", "__aeabi_ldivmod",
                                                     "__udivmoddi4"])
-    bound, chain = tgt.callgraph_stack_bound(build_dir / "obj", "rc_node_rx", lib,
-                                             ["rc_hal_can_send", "rc_hal_params_store"])
+    # indirect calls: the I/O output hook (rc_io_port_t.out) and the HAL's callbacks
+    bound, chain = tgt.callgraph_stack_bound(
+        build_dir / "obj", "rc_sim_io_rx", lib,
+        {"rc_ring_out": ["rc_sim_io_out"], "*": ["rc_hal_can_send", "rc_hal_params_store"]})
     main = next(f.bytes for f in tgt.stack_frames(build_dir / "obj" / "firmware" / "port")
                 if f.location.startswith("firmware/port/cortex-m4/replay_main.c")
                 and f.function == "main")

@@ -1,5 +1,6 @@
 /* Fuzz harness: the POSIX port's bus client (firmware/port/posix/can_io.c) with a node behind
- * it, wired as firmware/port/posix/main.c wires them (frames in: can_io_read -> rc_node_rx;
+ * it, wired as firmware/port/posix/main.c wires them (frames in: can_io_read -> rc_sim_io_rx,
+ * the simulation I/O frames to the node's I/O and every other frame to rc_node_rx;
  * frames out: rc_node -> can_io_send; time: can_io_service and rc_node_step).
  *
  * socketcand (mode bit 0 clear): the harness is the hub.  It listens on 127.0.0.1, can_io_service
@@ -27,6 +28,7 @@
 #include "can_io.h"
 #include "fuzz_common.h"
 #include "rc_node.h"
+#include "rc_sim_io.h"
 
 #define FZ_BUS "ringclimb"
 
@@ -35,6 +37,8 @@ static struct {
     int port;
     can_io_t io;
     rc_node_t node;
+    rc_sim_io_t sim;
+    rc_io_port_t io_port;
     rc_hal_t hal;
     bool socketcan;
     int peer;        /* the harness's end of the connection, -1 if none */
@@ -166,9 +170,9 @@ static void fz_rx(void *ctx, uint32_t id, const uint8_t *data, uint8_t len)
     uint8_t *copy = malloc(len > 0u ? len : 1u); /* exactly len bytes: ASan sees overreads */
     FZ_CHECK(copy != NULL, "malloc");
     memcpy(copy, data, len);
-    uint32_t rejected = g.node.rx_rejected;
-    rc_node_rx(&g.node, id, copy, len);
-    FZ_CHECK(g.node.rx_rejected >= rejected, "rx_rejected went down");
+    uint32_t rejected = g.node.bus.rx_rejected;
+    rc_sim_io_rx(&g.sim, id, copy, len);
+    FZ_CHECK(g.node.bus.rx_rejected >= rejected, "rx_rejected went down");
     free(copy);
 }
 
@@ -288,7 +292,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     g.hal.ctx = NULL;
     g.hal.can_send = fz_can_send;
     g.hal.params_store = NULL;
-    FZ_CHECK(rc_node_init(&g.node, (mode & 2u) != 0u ? 2u : 1u, false, &g.hal) == RC_OK, "init");
+    g.io_port.ctx = &g.sim;
+    g.io_port.out = rc_sim_io_out;
+    FZ_CHECK(rc_node_init(&g.node, (mode & 2u) != 0u ? 2u : 1u, false, &g.hal, &g.io_port) ==
+                 RC_OK,
+             "init");
+    rc_sim_io_init(&g.sim, &g.node);
     g.peer = -1;
     g.now_ms = 1000;
     if (g.socketcan) {

@@ -24,6 +24,7 @@
 #include "fuzz_common.h"
 #include "rc_console.h"
 #include "rc_crc16.h"
+#include "rc_sim_io.h"
 
 #define FZ_STREAM_MAX 8192u
 
@@ -32,6 +33,8 @@ static struct {
     rc_node_t before;
     rc_console_t con;
     rc_hal_t hal;
+    rc_sim_io_t sim; /* the node's I/O as the POSIX port wires it */
+    rc_io_port_t io;
     bool store_fail;
     bool in_line_end;
     unsigned replies_now;
@@ -288,7 +291,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     g.rejected = 0;
     g.machine = false;
     g.in_line_end = false;
-    FZ_CHECK(rc_node_init(&g.node, (flags & 4u) != 0u ? 2u : 1u, false, &g.hal) == RC_OK, "init");
+    g.io.ctx = &g.sim;
+    g.io.out = rc_sim_io_out;
+    FZ_CHECK(rc_node_init(&g.node, (flags & 4u) != 0u ? 2u : 1u, false, &g.hal, &g.io) == RC_OK,
+             "init");
+    rc_sim_io_init(&g.sim, &g.node);
     rc_console_init(&g.con, &g.node, fz_write, NULL, g.eol);
     bool chunked = (seed & 1u) != 0u;
     bool step = (flags & 8u) != 0u;

@@ -1,7 +1,8 @@
 /* Fuzz harness: a node's CAN receive path and control loop (firmware/src/rc_node.c, rc_ring.c,
- * rc_e2e.c, the gait behind them) through the POSIX port's entry points: rc_node_rx for every
- * frame and rc_node_step for wall-clock time (firmware/port/posix/main.c); in simulated-clock
- * mode SimTick frames carry the time.
+ * rc_bus.c, rc_e2e.c, the gait behind them) through the POSIX port's entry points: every frame
+ * to rc_sim_io_rx (firmware/port/sim: the simulation's I/O frames to the node's I/O interface,
+ * every other frame to rc_node_rx) and rc_node_step for wall-clock time
+ * (firmware/port/posix/main.c); in simulated-clock mode SimTick frames carry the time.
  *
  * Input: a config byte (bit 0 node 2, bit 1 simulated clock, bit 2 the parameter store fails),
  * then operations, each an op byte (low 3 bits the kind, high 5 bits a selector) and its bytes:
@@ -36,6 +37,7 @@
  */
 #include "fuzz_common.h"
 #include "rc_node.h"
+#include "rc_sim_io.h"
 #include "ringclimb.h"
 #include "ringclimb_e2e_ids.h"
 
@@ -71,6 +73,8 @@ static struct {
     rc_node_t norm_a;
     rc_node_t norm_b;
     rc_hal_t hal;
+    rc_sim_io_t simio;
+    rc_io_port_t io;
     uint8_t id;
     bool sim;
     bool store_fail;
@@ -245,18 +249,18 @@ enum {
 static void fz_normalize(rc_node_t *n, unsigned what)
 {
     if ((what & FZ_N_COUNTERS) != 0u) {
-        n->rx_frames = 0;
-        n->rx_rejected = 0;
-        n->last_reject = RC_REJ_NONE;
-        n->last_reject_id = 0;
-        n->tx_frames = 0;
-        n->tx_errors = 0;
+        n->bus.rx_frames = 0;
+        n->bus.rx_rejected = 0;
+        n->bus.last_reject = RC_REJ_NONE;
+        n->bus.last_reject_id = 0;
+        n->bus.tx_frames = 0;
+        n->bus.tx_errors = 0;
         memset(&n->tx_ack, 0, sizeof n->tx_ack);
     }
     if ((what & FZ_N_E2E) != 0u) {
         memset(&n->rx_command, 0, sizeof n->rx_command);
-        memset(&n->io.rx_peer_clamp, 0, sizeof n->io.rx_peer_clamp);
-        memset(&n->io.rx_request, 0, sizeof n->io.rx_request);
+        memset(&n->ring.rx_peer_clamp, 0, sizeof n->ring.rx_peer_clamp);
+        memset(&n->ring.rx_request, 0, sizeof n->ring.rx_request);
         n->last_command_ms = 0;
         n->have_last_command = false;
     }
@@ -285,11 +289,12 @@ static void fz_check_ranges(void)
 {
     const rc_node_t *n = &g.node;
     FZ_CHECK((unsigned)n->state <= (unsigned)RC_ST_FAULT, "state %d", (int)n->state);
-    FZ_CHECK((unsigned)n->clamp <= (unsigned)RC_CLAMP_FAULT, "clamp %d", (int)n->clamp);
-    FZ_CHECK((unsigned)n->gait.state <= (unsigned)RC_GS_FAULT, "gait state %d",
-             (int)n->gait.state);
-    FZ_CHECK((unsigned)n->last_reject <= (unsigned)RC_REJ_TARGET, "last_reject %d",
-             (int)n->last_reject);
+    FZ_CHECK((unsigned)n->ring.clamp <= (unsigned)RC_CLAMP_FAULT, "clamp %d",
+             (int)n->ring.clamp);
+    FZ_CHECK((unsigned)n->ring.gait.state <= (unsigned)RC_GS_FAULT, "gait state %d",
+             (int)n->ring.gait.state);
+    FZ_CHECK((unsigned)n->bus.last_reject <= (unsigned)RC_REJ_TARGET, "last_reject %d",
+             (int)n->bus.last_reject);
     FZ_CHECK(rc_params_check(&n->params) == RC_OK, "parameters inconsistent");
 }
 
@@ -395,7 +400,7 @@ static void fz_after_command(const uint8_t *data, uint8_t len, uint32_t drej)
     unsigned acks = 0;
     const fz_frame_t *ack_f =
         fz_find_sent(RC_NODE_ID(RINGCLIMB_COMMAND_ACK_N1_FRAME_ID, g.id), &acks);
-    if (drej == 1u && g.node.last_reject == RC_REJ_COUNTER) {
+    if (drej == 1u && g.node.bus.last_reject == RC_REJ_COUNTER) {
         FZ_CHECK(acks == 0u, "a stale command acknowledged");
         return; /* every node checks every command's counter, whoever it addresses */
     }
@@ -503,20 +508,21 @@ static void fz_deliver(uint32_t id, const uint8_t *bytes, uint8_t len)
     fz_model_peer(id, data, len);
     memcpy(&g.before, &g.node, sizeof g.before);
     g.nsent = 0;
-    rc_node_rx(&g.node, id, data, len);
+    rc_sim_io_rx(&g.simio, id, data, len);
     const rc_node_t *b = &g.before;
     const rc_node_t *a = &g.node;
-    FZ_CHECK(a->rx_rejected >= b->rx_rejected && a->rx_rejected - b->rx_rejected <= 1u,
-             "rx_rejected %u -> %u", (unsigned)b->rx_rejected, (unsigned)a->rx_rejected);
-    uint32_t drej = a->rx_rejected - b->rx_rejected;
-    FZ_CHECK(a->rx_frames == b->rx_frames + (len <= 8u ? 1u : 0u), "rx_frames");
+    FZ_CHECK(a->bus.rx_rejected >= b->bus.rx_rejected &&
+                 a->bus.rx_rejected - b->bus.rx_rejected <= 1u,
+             "rx_rejected %u -> %u", (unsigned)b->bus.rx_rejected, (unsigned)a->bus.rx_rejected);
+    uint32_t drej = a->bus.rx_rejected - b->bus.rx_rejected;
+    FZ_CHECK(a->bus.rx_frames == b->bus.rx_frames + (len <= 8u ? 1u : 0u), "rx_frames");
     if (len > 8u) {
-        FZ_CHECK(drej == 1u && a->last_reject == RC_REJ_LENGTH && g.nsent == 0u,
+        FZ_CHECK(drej == 1u && a->bus.last_reject == RC_REJ_LENGTH && g.nsent == 0u,
                  "DLC %u not refused", (unsigned)len);
     }
     if (drej != 0u) {
-        rc_reject_t why = a->last_reject;
-        FZ_CHECK(why != RC_REJ_NONE && a->last_reject_id == id, "reject record");
+        rc_reject_t why = a->bus.last_reject;
+        FZ_CHECK(why != RC_REJ_NONE && a->bus.last_reject_id == id, "reject record");
         FZ_CHECK(fz_unchanged(FZ_N_COUNTERS | FZ_N_E2E | FZ_N_LAST),
                  "frame 0x%03X rejected (%s) but the node changed", (unsigned)id,
                  rc_node_reject_name(why));
@@ -529,10 +535,10 @@ static void fz_deliver(uint32_t id, const uint8_t *bytes, uint8_t len)
              * restarts (the next command would restart it anyway) */
             bool recent = b->have_last_command &&
                           b->now_ms - b->last_command_ms < RC_COMMAND_SILENCE_MS;
-            FZ_CHECK(memcmp(&a->io.rx_peer_clamp, &b->io.rx_peer_clamp,
-                            sizeof a->io.rx_peer_clamp) == 0 &&
-                         memcmp(&a->io.rx_request, &b->io.rx_request, sizeof a->io.rx_request) ==
-                             0 &&
+            FZ_CHECK(memcmp(&a->ring.rx_peer_clamp, &b->ring.rx_peer_clamp,
+                            sizeof a->ring.rx_peer_clamp) == 0 &&
+                         memcmp(&a->ring.rx_request, &b->ring.rx_request,
+                                sizeof a->ring.rx_request) == 0 &&
                          (memcmp(&a->rx_command, &b->rx_command, sizeof a->rx_command) == 0 ||
                           (!recent && !a->rx_command.synced)),
                      "frame 0x%03X failed %s and moved the E2E state", (unsigned)id,
@@ -865,8 +871,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     g.hal.ctx = NULL;
     g.hal.can_send = fz_can_send;
     g.hal.params_store = fz_store;
+    g.io.ctx = &g.simio;
+    g.io.out = rc_sim_io_out;
     g.nsent = 0;
-    FZ_CHECK(rc_node_init(&g.node, g.id, g.sim, &g.hal) == RC_OK, "init");
+    FZ_CHECK(rc_node_init(&g.node, g.id, g.sim, &g.hal, &g.io) == RC_OK, "init");
+    rc_sim_io_init(&g.simio, &g.node);
     fz_check_ranges();
     static int trace = -1; /* FZ_TRACE=1: the node's state after every operation, on stderr */
     if (trace < 0) {
@@ -889,9 +898,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (trace) {
             fprintf(stderr, "op %3u kind %u: state %s gait %s fault %s intervals %u clamp %s "
                     "rejected %u last %s\n", ops, op & 7u, rc_node_state_name(g.node.state),
-                    rc_gait_state_name(g.node.gait.state), rc_gait_fault_name(g.node.gait.fault),
-                    (unsigned)g.node.gait.intervals, rc_node_clamp_name(g.node.clamp),
-                    (unsigned)g.node.rx_rejected, rc_node_reject_name(g.node.last_reject));
+                    rc_gait_state_name(g.node.ring.gait.state),
+                    rc_gait_fault_name(g.node.ring.gait.fault),
+                    (unsigned)g.node.ring.gait.intervals, rc_node_clamp_name(g.node.ring.clamp),
+                    (unsigned)g.node.bus.rx_rejected, rc_node_reject_name(g.node.bus.last_reject));
         }
     }
     return 0;

@@ -233,17 +233,17 @@ static void rc_cmd_status(rc_console_t *con, int argc, char **argv, rc_text_t *r
     rc_text_str(reply, " faults=0x");
     rc_text_hex(reply, n->faults, 8u);
     rc_text_str(reply, " clamp=");
-    rc_text_str(reply, rc_node_clamp_name(n->clamp));
+    rc_text_str(reply, rc_node_clamp_name(n->ring.clamp));
     rc_text_str(reply, " clock=");
     rc_text_str(reply, n->sim_clock ? "sim" : "wall");
     rc_text_str(reply, " rx=");
-    rc_text_int(reply, n->rx_frames);
+    rc_text_int(reply, n->bus.rx_frames);
     rc_text_str(reply, " rejected=");
-    rc_text_int(reply, n->rx_rejected);
+    rc_text_int(reply, n->bus.rx_rejected);
     rc_text_str(reply, " last_reject=");
-    rc_text_str(reply, rc_node_reject_name(n->last_reject));
+    rc_text_str(reply, rc_node_reject_name(n->bus.last_reject));
     rc_text_str(reply, " tx=");
-    rc_text_int(reply, n->tx_frames);
+    rc_text_int(reply, n->bus.tx_frames);
     rc_text_str(reply, " console_rejected=");
     rc_text_int(reply, con->lines_rejected);
     static const char *const nv[] = {"none", "stored", "blank", "lost"};
@@ -255,11 +255,11 @@ static void rc_cmd_status(rc_console_t *con, int argc, char **argv, rc_text_t *r
     }
     if (n->id == 1u) {
         rc_text_str(reply, " gait=");
-        rc_text_str(reply, rc_gait_state_name(n->gait.state));
+        rc_text_str(reply, rc_gait_state_name(n->ring.gait.state));
         rc_text_str(reply, " gait_fault=");
-        rc_text_str(reply, rc_gait_fault_name(n->gait.fault));
+        rc_text_str(reply, rc_gait_fault_name(n->ring.gait.fault));
         rc_text_str(reply, " intervals=");
-        rc_text_int(reply, n->gait.intervals);
+        rc_text_int(reply, n->ring.gait.intervals);
     }
 }
 

@@ -16,36 +16,9 @@ _Static_assert(RINGCLIMB_PARAM_REPLY_N2_FRAME_ID == RINGCLIMB_PARAM_REPLY_N1_FRA
 _Static_assert(RINGCLIMB_STATUS_N2_FRAME_ID == RINGCLIMB_STATUS_N1_FRAME_ID + 1u, "ids");
 _Static_assert(RINGCLIMB_FAULT_REPORT_N2_FRAME_ID == RINGCLIMB_FAULT_REPORT_N1_FRAME_ID + 1u,
                "ids");
-_Static_assert(RINGCLIMB_SIM_STEP_DONE_N2_FRAME_ID == RINGCLIMB_SIM_STEP_DONE_N1_FRAME_ID + 1u,
-               "ids");
-_Static_assert(RINGCLIMB_SIM_CLAMP_IN_N2_FRAME_ID == RINGCLIMB_SIM_CLAMP_IN_N1_FRAME_ID + 1u,
-               "ids");
 
 #define RC_TARGET_ALL 15u
 #define RC_E2E_MAX_DELTA 2u
-
-void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int len)
-{
-    if (len < 0) {
-        node->tx_errors++;
-        return;
-    }
-    if (node->hal == NULL || node->hal->can_send == NULL) {
-        return;
-    }
-    if (node->hal->can_send(node->hal->ctx, id, data, (uint8_t)len) == 0) {
-        node->tx_frames++;
-    } else {
-        node->tx_errors++;
-    }
-}
-
-void rc_node_reject(rc_node_t *node, uint32_t can_id, rc_reject_t why)
-{
-    node->rx_rejected++;
-    node->last_reject = why;
-    node->last_reject_id = can_id;
-}
 
 int rc_node_load_params(rc_node_t *node, const rc_params_t *params)
 {
@@ -62,15 +35,15 @@ static void rc_node_send_nv_fault(rc_node_t *node)
 {
     struct ringclimb_fault_report_n1_t m = {0};
     uint8_t buf[8];
-    uint32_t sent = node->tx_frames;
+    uint32_t sent = node->bus.tx_frames;
     m.node = node->id;
     m.active = (node->faults & RC_FAULT_PARAM) != 0u ? 1u : 0u;
     m.code = (uint8_t)RINGCLIMB_FAULT_REPORT_N1_CODE_PARAM_LOST_CHOICE;
     m.count = 1u;
     m.detail = (int32_t)node->nv_detail;
-    rc_node_send(node, RC_NODE_ID(RINGCLIMB_FAULT_REPORT_N1_FRAME_ID, node->id), buf,
-                 ringclimb_fault_report_n1_pack(buf, &m, sizeof buf));
-    node->nv_report_pending = node->tx_frames == sent; /* no bus yet: again with the heartbeat */
+    rc_bus_send(&node->bus, RC_NODE_ID(RINGCLIMB_FAULT_REPORT_N1_FRAME_ID, node->id), buf,
+                ringclimb_fault_report_n1_pack(buf, &m, sizeof buf));
+    node->nv_report_pending = node->bus.tx_frames == sent; /* no bus: again with the heartbeat */
 }
 
 void rc_node_nv_boot(rc_node_t *node, rc_node_nv_t state, uint16_t detail)
@@ -92,54 +65,31 @@ static void rc_node_clear_nv_fault(rc_node_t *node)
     }
 }
 
-int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *hal)
+int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *hal,
+                 const rc_io_port_t *io)
 {
     if (node == NULL || (id != 1u && id != 2u)) {
         return RC_ERR_ARG;
     }
+    /* counters, times and flags start at zero, the alive counter of CommandAck too
+     * (rc_e2e_tx_init) */
+    *node = (rc_node_t){0};
     node->id = id;
     node->sim_clock = sim_clock;
     node->state = RC_ST_IDLE;
-    node->faults = 0;
-    node->clamp = RC_CLAMP_UNKNOWN;
-    node->pad_contact = 0;
+    node->heartbeat_due = true;
+    node->job = RC_CMD_NONE;
+    node->pending_cmd = RC_CMD_NONE;
+    node->last_cmd = RC_CMD_NONE;
+    node->last_result = RC_RES_OK;
+    node->nv_state = (uint8_t)RC_NODE_NV_NONE;
+    node->peer_state = (uint8_t)RC_ST_BOOT;
     rc_robot_default(&node->robot);
     rc_params_defaults(&node->params);
     (void)rc_params_apply(&node->params, &node->robot);
-    node->hal = hal;
-    node->now_ms = 0;
-    node->boot_ms = 0;
-    node->last_heartbeat_ms = 0;
-    node->heartbeat_due = true;
-    node->sim_tick = 0;
-    node->job = RC_CMD_NONE;
-    node->job_target_mm = 0;
-    node->interval = 0;
-    node->rx_frames = 0;
-    node->rx_rejected = 0;
-    node->last_reject = RC_REJ_NONE;
-    node->last_reject_id = 0;
-    node->tx_frames = 0;
-    node->tx_errors = 0;
-    node->pending_cmd = RC_CMD_NONE;
-    node->pending_mm = 0;
-    node->estop = false;
-    rc_ring_init(node);
+    rc_bus_init(&node->bus, hal);
+    rc_ring_init(&node->ring, id, &node->robot, &node->params, &node->bus, io);
     (void)rc_e2e_rx_init(&node->rx_command, RC_E2E_MAX_DELTA);
-    node->last_command_ms = 0;
-    node->have_last_command = false;
-    node->last_seq = 0;
-    node->last_cmd = RC_CMD_NONE;
-    node->last_result = RC_RES_OK;
-    node->last_detail = 0;
-    rc_e2e_tx_init(&node->tx_ack);
-    node->nv_state = (uint8_t)RC_NODE_NV_NONE;
-    node->nv_detail = 0;
-    node->nv_report_pending = false;
-    node->peer_heard = false;
-    node->peer_state = (uint8_t)RC_ST_BOOT;
-    node->peer_state_ms = 0;
-    node->released_once = false;
     return RC_OK;
 }
 
@@ -165,29 +115,30 @@ static void rc_node_send_heartbeat(rc_node_t *node)
     uint8_t buf[8];
     hb.state = (uint8_t)node->state;
     hb.role = node->id == 1u ? 1u : 2u;
-    hb.free = node->clamp == RC_CLAMP_OPEN ? 1u : 0u;
+    hb.free = node->ring.clamp == RC_CLAMP_OPEN ? 1u : 0u;
     hb.sim_clock = node->sim_clock ? 1u : 0u;
-    hb.clamp = (uint8_t)node->clamp;
+    hb.clamp = (uint8_t)node->ring.clamp;
     hb.faults = (uint16_t)(node->faults & 0xFFFFu);
     uint32_t up_s = (node->now_ms - node->boot_ms) / 1000u;
     hb.uptime_s = (uint16_t)(up_s > 0xFFFFu ? 0xFFFFu : up_s);
-    hb.rejected_low = (uint8_t)(node->rx_rejected & 0xFFu);
-    hb.interval_low = (uint8_t)(node->interval & 0xFFu);
-    rc_node_send(node, RC_NODE_ID(RINGCLIMB_HEARTBEAT_N1_FRAME_ID, node->id), buf,
-                 ringclimb_heartbeat_n1_pack(buf, &hb, sizeof buf));
+    hb.rejected_low = (uint8_t)(node->bus.rx_rejected & 0xFFu);
+    hb.interval_low = (uint8_t)(node->ring.interval & 0xFFu);
+    rc_bus_send(&node->bus, RC_NODE_ID(RINGCLIMB_HEARTBEAT_N1_FRAME_ID, node->id), buf,
+                ringclimb_heartbeat_n1_pack(buf, &hb, sizeof buf));
 }
 
 static void rc_node_send_status(rc_node_t *node)
 {
     struct ringclimb_status_n1_t st = {0};
     uint8_t buf[8];
-    st.rx_frames = (uint16_t)(node->rx_frames & 0xFFFFu);
-    st.rejected = (uint16_t)(node->rx_rejected > 0xFFFFu ? 0xFFFFu : node->rx_rejected);
-    st.last_reject = (uint8_t)node->last_reject;
-    st.last_reject_id = (uint16_t)(node->last_reject_id & 0x7FFu);
+    const rc_bus_t *bus = &node->bus;
+    st.rx_frames = (uint16_t)(bus->rx_frames & 0xFFFFu);
+    st.rejected = (uint16_t)(bus->rx_rejected > 0xFFFFu ? 0xFFFFu : bus->rx_rejected);
+    st.last_reject = (uint8_t)bus->last_reject;
+    st.last_reject_id = (uint16_t)(bus->last_reject_id & 0x7FFu);
     st.protocol_version = (uint8_t)RINGCLIMB_PROTOCOL_VERSION;
-    rc_node_send(node, RC_NODE_ID(RINGCLIMB_STATUS_N1_FRAME_ID, node->id), buf,
-                 ringclimb_status_n1_pack(buf, &st, sizeof buf));
+    rc_bus_send(&node->bus, RC_NODE_ID(RINGCLIMB_STATUS_N1_FRAME_ID, node->id), buf,
+                ringclimb_status_n1_pack(buf, &st, sizeof buf));
 }
 
 static void rc_node_send_ack(rc_node_t *node, uint8_t seq, rc_cmd_t cmd, rc_result_t res,
@@ -201,14 +152,9 @@ static void rc_node_send_ack(rc_node_t *node, uint8_t seq, rc_cmd_t cmd, rc_resu
     ack.result = (uint8_t)res;
     ack.state = (uint8_t)node->state;
     ack.detail = detail;
-    int len = ringclimb_command_ack_n1_pack(buf, &ack, sizeof buf);
-    if (len == (int)RINGCLIMB_COMMAND_ACK_N1_LENGTH) {
-        uint8_t did = (uint8_t)RC_NODE_ID(RINGCLIMB_COMMAND_ACK_N1_E2E_DATA_ID, node->id);
-        if (rc_e2e_tx_protect(&node->tx_ack, did, buf, (uint8_t)len) != RC_E2E_OK) {
-            len = -1;
-        }
-    }
-    rc_node_send(node, RC_NODE_ID(RINGCLIMB_COMMAND_ACK_N1_FRAME_ID, node->id), buf, len);
+    rc_bus_send_e2e(&node->bus, RC_NODE_ID(RINGCLIMB_COMMAND_ACK_N1_FRAME_ID, node->id),
+                    (uint8_t)RC_NODE_ID(RINGCLIMB_COMMAND_ACK_N1_E2E_DATA_ID, node->id),
+                    &node->tx_ack, buf, ringclimb_command_ack_n1_pack(buf, &ack, sizeof buf));
 }
 
 static void rc_node_send_param_reply(rc_node_t *node, uint8_t seq, uint8_t op,
@@ -221,8 +167,8 @@ static void rc_node_send_param_reply(rc_node_t *node, uint8_t seq, uint8_t op,
     rep.status = (uint8_t)status;
     rep.param_id = param_id;
     rep.value = value;
-    rc_node_send(node, RC_NODE_ID(RINGCLIMB_PARAM_REPLY_N1_FRAME_ID, node->id), buf,
-                 ringclimb_param_reply_n1_pack(buf, &rep, sizeof buf));
+    rc_bus_send(&node->bus, RC_NODE_ID(RINGCLIMB_PARAM_REPLY_N1_FRAME_ID, node->id), buf,
+                ringclimb_param_reply_n1_pack(buf, &rep, sizeof buf));
 }
 
 /* ---------------------------------------------------------------- commands and parameters */
@@ -283,7 +229,7 @@ rc_result_t rc_node_command(rc_node_t *node, rc_cmd_t cmd, int32_t arg_mm, uint1
         node->estop = false;
         node->faults = 0;
         node->pending_cmd = RC_CMD_NONE;
-        rc_gait_resume(&node->gait);
+        rc_gait_resume(&node->ring.gait);
         node->state = RC_ST_IDLE;
         return RC_RES_OK;
     case RC_CMD_REPORT:
@@ -316,8 +262,9 @@ rc_param_status_t rc_node_param_get(const rc_node_t *node, int index, int32_t *v
 static rc_param_status_t rc_node_param_write_allowed(const rc_node_t *node)
 {
     uint32_t timeout = (uint32_t)node->params.v[RC_P_PEER_TIMEOUT_MS];
-    bool power_up = !node->peer_heard && !node->io.peer_clamp_seen &&
-                    node->clamp == RC_CLAMP_UNKNOWN && !node->released_once;
+    const rc_ring_ctl_t *ring = &node->ring;
+    bool power_up = !node->peer_heard && !ring->peer_clamp_seen &&
+                    ring->clamp == RC_CLAMP_UNKNOWN && !node->released_once;
     bool peer_idle = node->peer_heard &&
                      node->now_ms - node->peer_state_ms <=
                          timeout + (uint32_t)node->params.v[RC_P_HEARTBEAT_MS] &&
@@ -326,9 +273,9 @@ static rc_param_status_t rc_node_param_write_allowed(const rc_node_t *node)
         (!power_up && !peer_idle)) {
         return RC_PST_REFUSED_MOVING;
     }
-    bool own = !node->io.release && node->clamp == RC_CLAMP_CLOSED_CONFIRMED;
-    bool other = node->io.peer_clamp_seen && node->now_ms - node->io.peer_clamp_ms <= timeout &&
-                 node->io.peer_clamp == RC_CLAMP_CLOSED_CONFIRMED;
+    bool own = !ring->release && ring->clamp == RC_CLAMP_CLOSED_CONFIRMED;
+    bool other = ring->peer_clamp_seen && node->now_ms - ring->peer_clamp_ms <= timeout &&
+                 ring->peer_clamp == RC_CLAMP_CLOSED_CONFIRMED;
     return power_up || (own && other) ? RC_PST_OK : RC_PST_REFUSED_UNCLAMPED;
 }
 
@@ -349,8 +296,8 @@ rc_param_status_t rc_node_param_set(rc_node_t *node, int index, int32_t value)
     if (rc_params_apply(&trial, &robot) != RC_OK) {
         return RC_PST_OUT_OF_RANGE;
     }
-    if (node->hal != NULL && node->hal->params_store != NULL &&
-        node->hal->params_store(node->hal->ctx, &trial) != 0) {
+    const rc_hal_t *hal = node->bus.hal;
+    if (hal != NULL && hal->params_store != NULL && hal->params_store(hal->ctx, &trial) != 0) {
         return RC_PST_STORE_FAILED; /* nothing changed: the stored set is still the old one */
     }
     if (node->nv_state != (uint8_t)RC_NODE_NV_NONE) {
@@ -381,19 +328,19 @@ static void rc_node_rx_command(rc_node_t *node, uint32_t can_id, const uint8_t *
     int rc = rc_e2e_rx_check(&node->rx_command, RINGCLIMB_HOST_COMMAND_E2E_DATA_ID, data, len,
                              RINGCLIMB_HOST_COMMAND_LENGTH);
     if (rc == RC_E2E_ERR_LEN) {
-        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        rc_bus_reject(&node->bus, can_id, RC_REJ_LENGTH);
         return;
     }
     if (rc == RC_E2E_ERR_CRC) {
-        rc_node_reject(node, can_id, RC_REJ_CRC);
+        rc_bus_reject(&node->bus, can_id, RC_REJ_CRC);
         return;
     }
     if (rc != RC_E2E_OK) {
-        rc_node_reject(node, can_id, RC_REJ_COUNTER);
+        rc_bus_reject(&node->bus, can_id, RC_REJ_COUNTER);
         return;
     }
     if (ringclimb_host_command_unpack(&msg, data, len) != 0) {
-        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        rc_bus_reject(&node->bus, can_id, RC_REJ_LENGTH);
         return;
     }
     node->last_command_ms = node->now_ms;
@@ -407,7 +354,7 @@ static void rc_node_rx_command(rc_node_t *node, uint32_t can_id, const uint8_t *
     }
     node->have_last_command = true;
     if (!ringclimb_host_command_command_is_in_range(msg.command)) {
-        rc_node_reject(node, can_id, RC_REJ_RANGE);
+        rc_bus_reject(&node->bus, can_id, RC_REJ_RANGE);
         rc_node_send_ack(node, msg.seq, (rc_cmd_t)msg.command, RC_RES_UNKNOWN_COMMAND, 0);
         return;
     }
@@ -415,8 +362,10 @@ static void rc_node_rx_command(rc_node_t *node, uint32_t can_id, const uint8_t *
     rc_result_t res = rc_node_command(node, (rc_cmd_t)msg.command, msg.arg, &detail);
     if (res != RC_RES_OK) {
         /* refused (it changed nothing): a rejected frame, counted, and acknowledged with why */
-        rc_node_reject(node, can_id, res == RC_RES_BAD_ARG ? RC_REJ_RANGE
-                                     : res == RC_RES_NOT_MASTER ? RC_REJ_TARGET : RC_REJ_STATE);
+        rc_bus_reject(&node->bus, can_id,
+                      res == RC_RES_BAD_ARG      ? RC_REJ_RANGE
+                      : res == RC_RES_NOT_MASTER ? RC_REJ_TARGET
+                                                 : RC_REJ_STATE);
     }
     node->last_seq = msg.seq;
     node->last_cmd = (rc_cmd_t)msg.command;
@@ -429,7 +378,7 @@ static void rc_node_rx_param(rc_node_t *node, uint32_t can_id, const uint8_t *da
 {
     struct ringclimb_param_request_t req;
     if (len != RINGCLIMB_PARAM_REQUEST_LENGTH) {
-        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+        rc_bus_reject(&node->bus, can_id, RC_REJ_LENGTH);
         return;
     }
     (void)ringclimb_param_request_unpack(&req, data, len);
@@ -463,10 +412,10 @@ static void rc_node_rx_param(rc_node_t *node, uint32_t can_id, const uint8_t *da
     }
     if (st == RC_PST_UNKNOWN_ID || st == RC_PST_OUT_OF_RANGE || st == RC_PST_BAD_OP ||
         st == RC_PST_REFUSED_MOVING || st == RC_PST_REFUSED_UNCLAMPED) {
-        rc_node_reject(node, can_id,
-                       st == RC_PST_UNKNOWN_ID ? RC_REJ_UNKNOWN_ID
-                       : st == RC_PST_OUT_OF_RANGE || st == RC_PST_BAD_OP ? RC_REJ_RANGE
-                                                                         : RC_REJ_STATE);
+        rc_bus_reject(&node->bus, can_id,
+                      st == RC_PST_UNKNOWN_ID ? RC_REJ_UNKNOWN_ID
+                      : st == RC_PST_OUT_OF_RANGE || st == RC_PST_BAD_OP ? RC_REJ_RANGE
+                                                                        : RC_REJ_STATE);
     }
     rc_node_send_param_reply(node, req.seq, req.op, st, pid, value);
 }
@@ -485,95 +434,83 @@ static void rc_node_periodic(rc_node_t *node)
     }
 }
 
-static void rc_node_rx_tick(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len)
-{
-    struct ringclimb_sim_tick_t tick;
-    if (len != RINGCLIMB_SIM_TICK_LENGTH) {
-        rc_node_reject(node, can_id, RC_REJ_LENGTH);
-        return;
-    }
-    (void)ringclimb_sim_tick_unpack(&tick, data, len);
-    node->sim_tick = tick.tick;
-    node->now_ms = tick.time_us / 1000u;
-    rc_ring_control(node);
-    node->released_once = node->released_once || node->io.release;
-    rc_node_periodic(node);
-    struct ringclimb_sim_step_done_n1_t done = {0};
-    uint8_t buf[8];
-    done.tick = tick.tick;
-    done.state = (uint8_t)node->state;
-    rc_node_send(node, RC_NODE_ID(RINGCLIMB_SIM_STEP_DONE_N1_FRAME_ID, node->id), buf,
-                 ringclimb_sim_step_done_n1_pack(buf, &done, sizeof buf));
-}
-
-static void rc_node_rx_clamp_in(rc_node_t *node, uint32_t can_id, const uint8_t *data,
-                                uint8_t len)
-{
-    struct ringclimb_sim_clamp_in_n1_t in;
-    if (len != RINGCLIMB_SIM_CLAMP_IN_N1_LENGTH) {
-        rc_node_reject(node, can_id, RC_REJ_LENGTH);
-        return;
-    }
-    (void)ringclimb_sim_clamp_in_n1_unpack(&in, data, len);
-    if (in.closed_sw != 0u && in.open_sw != 0u) {
-        rc_node_reject(node, can_id, RC_REJ_RANGE); /* both end switches: impossible */
-        return;
-    }
-    node->pad_contact = in.pad_contact;
-    if (in.closed_sw != 0u) {
-        /* closed: confirmed only when every pad touches the structure */
-        node->clamp = in.pad_contact == 7u ? RC_CLAMP_CLOSED_CONFIRMED : RC_CLAMP_FAULT;
-    } else if (in.open_sw != 0u) {
-        node->clamp = RC_CLAMP_OPEN;
-    } else {
-        node->clamp = node->io.release ? RC_CLAMP_OPENING : RC_CLAMP_CLOSING;
-    }
-}
-
 void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len)
 {
-    if (len > 8u) {
-        rc_node_reject(node, can_id, RC_REJ_LENGTH);
+    if (!rc_bus_rx(&node->bus, can_id, len)) {
         return;
-    }
-    node->rx_frames++;
-    if (!node->sim_clock && can_id == RINGCLIMB_SIM_TICK_FRAME_ID) {
-        return; /* a wall-clock node ignores the plant's time (its I/O still is the sim range:
-                 * the POSIX port has no other clamp, leg or sensor wiring) */
     }
     if (can_id == RINGCLIMB_HOST_COMMAND_FRAME_ID) {
         rc_node_rx_command(node, can_id, data, len);
     } else if (can_id == RINGCLIMB_PARAM_REQUEST_FRAME_ID) {
         rc_node_rx_param(node, can_id, data, len);
-    } else if (can_id == RINGCLIMB_SIM_TICK_FRAME_ID) {
-        rc_node_rx_tick(node, can_id, data, len);
-    } else if (can_id == RC_NODE_ID(RINGCLIMB_SIM_CLAMP_IN_N1_FRAME_ID, node->id)) {
-        rc_node_rx_clamp_in(node, can_id, data, len);
     } else if (can_id == RC_NODE_ID(RINGCLIMB_HEARTBEAT_N1_FRAME_ID, 3u - node->id)) {
         /* the other node's state (signal State, bits 0-7) for the parameter write rule */
         if (len != RINGCLIMB_HEARTBEAT_N1_LENGTH) {
-            rc_node_reject(node, can_id, RC_REJ_LENGTH);
+            rc_bus_reject(&node->bus, can_id, RC_REJ_LENGTH);
             return;
         }
         node->peer_heard = true;
         node->peer_state = data[0];
         node->peer_state_ms = node->now_ms;
     } else {
-        (void)rc_ring_rx(node, can_id, data, len);
+        (void)rc_ring_rx(&node->ring, can_id, data, len);
     }
     /* every other identifier is another participant's traffic */
+}
+
+/* ---------------------------------------------------------------- the I/O seam (rc_io.h) */
+
+int rc_node_ranges_in(rc_node_t *node, const rc_io_ranges_t *in)
+{
+    return rc_ring_ranges_in(&node->ring, in);
+}
+
+int rc_node_legs_in(rc_node_t *node, uint8_t first, uint8_t count, const int32_t *len_um,
+                    uint32_t t_ms)
+{
+    return rc_ring_legs_in(&node->ring, first, count, len_um, t_ms);
+}
+
+int rc_node_clamp_in(rc_node_t *node, const rc_io_clamp_in_t *in)
+{
+    return rc_ring_clamp_in(&node->ring, in);
+}
+
+/* One control step at node->now_ms: the control loop, then what it reports kept by the node. */
+static void rc_node_control(rc_node_t *node)
+{
+    rc_ring_ctl_t *ring = &node->ring;
+    rc_cmd_t cmd = node->pending_cmd;
+    if (node->id == 1u) {
+        node->pending_cmd = RC_CMD_NONE; /* handed to the gait */
+    }
+    uint32_t raised;
+    rc_ring_control(ring, node->estop, cmd, node->pending_mm, &raised);
+    node->faults |= raised;
+    if (node->id == 1u && !node->estop) {
+        node->state = ring->gait.node_state;
+    }
+    node->released_once = node->released_once || ring->release;
+}
+
+void rc_node_control_step(rc_node_t *node, uint32_t now_ms)
+{
+    node->now_ms = now_ms;
+    node->ring.now_ms = now_ms;
+    rc_node_control(node);
+    rc_node_periodic(node);
 }
 
 void rc_node_step(rc_node_t *node, uint32_t now_ms)
 {
     if (node->sim_clock) {
-        return; /* time moves with SimTick only */
+        return; /* time moves with rc_node_control_step only */
     }
     node->now_ms = now_ms;
-    if (now_ms - node->io.last_control_ms >= (uint32_t)node->params.v[RC_P_CONTROL_PERIOD_MS]) {
-        node->io.last_control_ms = now_ms;
-        rc_ring_control(node);
-        node->released_once = node->released_once || node->io.release;
+    node->ring.now_ms = now_ms;
+    if (now_ms - node->last_control_ms >= (uint32_t)node->params.v[RC_P_CONTROL_PERIOD_MS]) {
+        node->last_control_ms = now_ms;
+        rc_node_control(node);
     }
     rc_node_periodic(node);
 }

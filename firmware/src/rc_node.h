@@ -1,11 +1,12 @@
 /* ringclimb firmware core — one ring controller ("node"): identity, state, faults, parameters,
- * the CAN protocol (heartbeats, status, host commands with acknowledgement, parameter access,
- * simulation ticks) and the validation of every received frame.
+ * the CAN protocol (heartbeats, status, host commands with acknowledgement, parameter access)
+ * and the validation of every received frame.  Its control loop is rc_ring (owned here).
  *
- * Everything that touches the world goes through rc_hal_t.  The node is driven by two calls:
- * rc_node_rx for each received CAN frame and rc_node_step with the current time (wall mode); in
- * simulated-clock mode the plant's SimTick frames carry the time and each one is answered with a
- * SimStepDone once the node's step is complete (lock-step).
+ * What touches the world goes through two port interfaces given to rc_node_init: the CAN bus and
+ * the parameter storage (rc_hal.h), and the ring's sensors, legs and clamp with the clock of the
+ * control step (rc_io.h).  The node is driven by rc_node_rx for each received CAN frame, the
+ * input calls of rc_io.h, and the clock: rc_node_step with the current time (wall clock), or
+ * rc_node_control_step once per tick of a simulated clock (the port answers the simulator).
  *
  * Host commands: each host process starts its own alive counter, so the command freshness state
  * is reset after RC_COMMAND_SILENCE_MS without a valid command (the next frame is then taken as
@@ -19,111 +20,41 @@
 #ifndef RC_NODE_H
 #define RC_NODE_H
 
+#include "rc_bus.h"
 #include "rc_e2e.h"
-#include "rc_fit.h"
 #include "rc_gait.h"
-#include "rc_ik.h"
+#include "rc_hal.h"
+#include "rc_io.h"
 #include "rc_params.h"
 #include "rc_proto.h"
+#include "rc_ring.h"
 #include "rc_robot.h"
 
 #define RC_FW_VERSION "0.1.0"
 
-#define RC_CLIMB_MAX_MM 20000
-#define RC_COMMAND_SILENCE_MS 1000u /* largest climb/descend distance a command may ask for */
+#define RC_CLIMB_MAX_MM 20000       /* largest climb/descend distance a command may ask for */
+#define RC_COMMAND_SILENCE_MS 1000u /* a host session ends after this without a valid command */
 
-typedef struct {
-    void *ctx;
-    /* Send one classic CAN frame; NULL when the node has no bus. Returns 0 or negative. */
-    int (*can_send)(void *ctx, uint32_t id, const uint8_t *data, uint8_t len);
-    /* Persist the parameter set; NULL when there is no storage. Returns 0 or negative. */
-    int (*params_store)(void *ctx, const rc_params_t *params);
-} rc_hal_t;
-
-/* What a node knows of the world (filled from received frames; see rc_ring.c). */
-typedef struct {
-    /* own ultrasonic sensors and the latest fit of them */
-    int32_t us_um[RC_SENSORS];
-    uint8_t us_echo;          /* bit k: sensor k+1 returned an echo (and is not stuck) */
-    uint8_t us_same[RC_SENSORS]; /* frames sensor k+1 did not change while another did */
-    uint8_t us_stuck;         /* bit k: sensor k+1 is taken as stuck (see rc_ring.c) */
-    bool us_valid;
-    int fit_code;             /* RC_OK or the fit's error */
-    bool fit_beam;            /* the fit is the beam-aware estimate (else the plain one) */
-    rc_fit_out_t fit;
-    uint32_t fit_seq;         /* increments with every new fit */
-    uint32_t ticks_since_centring_tx;
-    /* node 1: the legs */
-    int32_t leg_um[RC_LEGS];
-    uint8_t legs_seen;        /* bit 0: legs 1-3 received, bit 1: legs 4-6 */
-    uint32_t legs_ms;
-    /* the other ring's clamp state (E2E protected, fresh within peer_timeout_ms) */
-    rc_e2e_rx_t rx_peer_clamp;
-    rc_clamp_t peer_clamp;
-    uint32_t peer_clamp_ms;
-    bool peer_clamp_seen;
-    /* node 2: the gait master's clamp request (E2E protected) */
-    rc_e2e_rx_t rx_request;
-    uint8_t request;          /* 0 none, 1 close, 2 open */
-    uint32_t request_ms;
-    bool request_seen;
-    /* node 1: ring B's centring, assembled from a Centring_N2 set */
-    int32_t b_set_q8[3];
-    int32_t b_set_us[3];
-    uint8_t b_set_mask;
-    uint8_t b_set_interval;
-    uint8_t b_set_status;
-    int b_fit_code;
-    int32_t b_dx_um;
-    int32_t b_dy_um;
-    uint32_t b_seq;
-    /* own clamp output and its protection */
-    bool release;
-    rc_e2e_tx_t tx_clamp_out;
-    rc_e2e_tx_t tx_clamp_state;
-    rc_e2e_tx_t tx_request;
-    rc_e2e_tx_t tx_legs123;
-    rc_e2e_tx_t tx_legs456;
-    uint8_t request_seq;
-    uint8_t last_request;
-    uint32_t last_clamp_state_ms;
-    uint32_t last_progress_ms;
-    uint32_t last_control_ms;
-    uint32_t clamp_since_ms;
-    rc_clamp_t clamp_reported;
-} rc_ring_io_t;
-
-typedef struct {
+struct rc_node_s {
     uint8_t id;    /* 1 = ring A (gait master), 2 = ring B */
-    bool sim_clock; /* time comes from SimTick frames */
+    bool sim_clock; /* time comes from rc_node_control_step (a simulated clock) */
     rc_state_t state;
     uint32_t faults; /* RC_FAULT_* bits of the active faults */
-    rc_clamp_t clamp;
-    uint8_t pad_contact;
     rc_robot_t robot;
     rc_params_t params;
-    const rc_hal_t *hal;
+    rc_bus_t bus;  /* the CAN link (the HAL) and its counters */
     uint32_t now_ms;
     uint32_t boot_ms;
     uint32_t last_heartbeat_ms;
+    uint32_t last_control_ms;
     bool heartbeat_due;
-    uint32_t sim_tick;
     /* the job the host asked for, handed to the gait at the next control step */
     rc_cmd_t job;
     int32_t job_target_mm;
     rc_cmd_t pending_cmd;
     int32_t pending_mm;
     bool estop;
-    rc_ring_io_t io;
-    rc_gait_t gait; /* node 1 only */
-    uint32_t interval;
-    /* counters */
-    uint32_t rx_frames;
-    uint32_t rx_rejected;
-    rc_reject_t last_reject;
-    uint32_t last_reject_id;
-    uint32_t tx_frames;
-    uint32_t tx_errors;
+    rc_ring_ctl_t ring; /* the control loop: own clamp, sensors, legs, gait (node 1) */
     /* end-to-end state */
     rc_e2e_rx_t rx_command;
     uint32_t last_command_ms; /* when the last valid host command arrived */
@@ -142,7 +73,7 @@ typedef struct {
     uint8_t peer_state;
     uint32_t peer_state_ms;
     bool released_once;       /* own clamp output released since power-up */
-} rc_node_t;
+};
 
 /* What the non-volatile parameter storage gave at boot. */
 typedef enum {
@@ -152,7 +83,10 @@ typedef enum {
     RC_NODE_NV_LOST = 3,   /* no valid set: defaults, fault PARAM_LOST raised */
 } rc_node_nv_t;
 
-int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *hal);
+/* hal: CAN and parameter storage (rc_hal.h); io: the output hook of the sensors, legs and clamp
+ * (rc_io.h).  Either may be NULL, and any of their callbacks; both are kept by pointer. */
+int rc_node_init(rc_node_t *node, uint8_t id, bool sim_clock, const rc_hal_t *hal,
+                 const rc_io_port_t *io);
 
 /* Replace the parameter set (validated; applied to the robot). */
 int rc_node_load_params(rc_node_t *node, const rc_params_t *params);
@@ -162,20 +96,9 @@ int rc_node_load_params(rc_node_t *node, const rc_params_t *params);
  * `status`); motion commands are then refused with FAULT_ACTIVE until RESUME clears it. */
 void rc_node_nv_boot(rc_node_t *node, rc_node_nv_t state, uint16_t detail);
 
+/* A received CAN frame (any identifier; the node takes what is its own, counts every frame in
+ * node->bus).  A port whose I/O comes as bus frames hands those to rc_io.h instead. */
 void rc_node_rx(rc_node_t *node, uint32_t can_id, const uint8_t *data, uint8_t len);
-
-/* Node-specific messages are laid out identically for both nodes; node 2's identifiers and E2E
- * data ids are node 1's plus one. */
-#define RC_NODE_ID(base_n1, node) ((uint32_t)(base_n1) + (uint32_t)(node) - 1u)
-
-/* Send one frame through the HAL (len < 0: a packing error), counting sent and failed frames. */
-void rc_node_send(rc_node_t *node, uint32_t id, const uint8_t *data, int len);
-
-/* Count a rejected received frame and record why; nothing else changes. */
-void rc_node_reject(rc_node_t *node, uint32_t can_id, rc_reject_t why);
-
-/* Wall-clock mode: advance to now_ms and do what is due. */
-void rc_node_step(rc_node_t *node, uint32_t now_ms);
 
 /* A host command from any transport; *detail gets a result detail (0 if none). */
 rc_result_t rc_node_command(rc_node_t *node, rc_cmd_t cmd, int32_t arg_mm, uint16_t *detail);

@@ -1,9 +1,11 @@
 /* ringclimb Cortex-M4 port — the node core image (build/cortex-m4/ringcore.elf).
  *
  * One ring controller: the node core (rc_node: state machine, CAN protocol, parameters, and the
- * kernels it runs) plus its console, with a HAL over semihosting.  The whole core is linked and
- * --gc-sections keeps only what is referenced, so the image's size is the size of the node core
- * as it stands; rc_node_entry_points keeps the entry points a real main loop would call.
+ * kernels it runs) plus its console, with a HAL over semihosting, and the I/O of its sensors, legs
+ * and clamp as the HIL simulation's frames (firmware/port/sim/rc_sim_io.c, in the place of a ring
+ * board's drivers).  The whole core is linked and --gc-sections keeps only what is referenced, so
+ * the image's size is the size of the node core as it stands with that I/O; rc_node_entry_points
+ * keeps the entry points a real main loop would call.
  *
  * This image has no CAN bus yet: can_send counts the frames it is handed and drops them, and
  * there is no parameter storage.  Time does not advance (rc_node_step(node, 0) after each chunk
@@ -19,6 +21,7 @@
 #include "rc_node.h"
 #include "rc_pose.h"
 #include "rc_semihost.h"
+#include "rc_sim_io.h"
 #include "rc_text.h"
 
 int main(void);
@@ -26,7 +29,8 @@ int main(void);
 /* Entry points a node's main loop calls, kept in the image for sizing. */
 static const uintptr_t rc_node_entry_points[] = {
     (uintptr_t)&rc_node_init,
-    (uintptr_t)&rc_node_rx,
+    (uintptr_t)&rc_sim_io_init,
+    (uintptr_t)&rc_sim_io_rx, /* every received frame: the I/O frames, the rest to rc_node_rx */
     (uintptr_t)&rc_node_step,
     (uintptr_t)&rc_node_command,
     (uintptr_t)&rc_node_load_params,
@@ -56,6 +60,8 @@ static int rc_hal_can_send(void *ctx, uint32_t id, const uint8_t *data, uint8_t 
 
 static const rc_hal_t rc_hal = {NULL, rc_hal_can_send, NULL};
 static rc_node_t rc_node;
+static rc_sim_io_t rc_sim;
+static const rc_io_port_t rc_io = {&rc_sim, rc_sim_io_out};
 static rc_console_t rc_con;
 static uint8_t rc_rx[128];
 
@@ -70,9 +76,10 @@ int main(void)
     if (in < 0 || rc_stdout < 0) {
         return 2;
     }
-    if (rc_node_init(&rc_node, 1u, false, &rc_hal) != RC_OK) {
+    if (rc_node_init(&rc_node, 1u, false, &rc_hal, &rc_io) != RC_OK) {
         return 3;
     }
+    rc_sim_io_init(&rc_sim, &rc_node);
     rc_console_init(&rc_con, &rc_node, rc_node_write, NULL, "\n");
     for (;;) {
         uint32_t left = rc_sh_read(in, rc_rx, (uint32_t)sizeof rc_rx);

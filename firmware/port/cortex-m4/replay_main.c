@@ -2,12 +2,15 @@
  *
  * Replays the CAN frames one node received in a recorded HIL run through the node core, exactly
  * as the POSIX port drives it in a lock-step run (`ringfw --node N --clock sim --can ...`):
- * rc_node_init(node, N, sim_clock = true, hal) with the default parameters (a simulation sets its
- * parameters over the bus, and those ParamRequest frames are in the stream), then rc_node_rx for
- * every received frame in order.  In that mode the POSIX port never calls rc_node_step (time comes
- * from SimTick), keeps no parameter file (params_store succeeds without storing) and its console
- * receives nothing, so the frames are the node's only input.  The HAL's can_send collects the
- * frames the node sends; they are written per tick for the host to compare with the recording.
+ * rc_node_init(node, N, sim_clock = true, hal, io) with the default parameters (a simulation sets
+ * its parameters over the bus, and those ParamRequest frames are in the stream) and the
+ * simulation's I/O frames as the node's I/O (firmware/port/sim/rc_sim_io.h), then rc_sim_io_rx
+ * for every received frame in order (the I/O frames and SimTick to the node's inputs and control
+ * step, the rest to rc_node_rx).  In that mode the POSIX port never calls rc_node_step (time
+ * comes from SimTick), keeps no parameter file (params_store succeeds without storing) and its
+ * console receives nothing, so the frames are the node's only input.  The HAL's can_send collects
+ * the frames the node sends; they are written per tick for the host to compare with the
+ * recording.
  *
  * Run (semihosting, see README.md):  qemu-system-arm ... -semihosting-config
  *   enable=on,target=native,arg=replay.elf,arg=IN,arg=OUT -kernel replay.elf
@@ -18,7 +21,7 @@
  *           words: FRAME (word0 = 1 | len << 8, CAN id, data bytes 0-3, data bytes 4-7),
  *           TICK (word0 = 2, tick number, 0, 0): the end of a tick's frames, END (word0 = 0).
  *   output: magic "RRO1", version, node id, flags; per TICK of the input a record of 8 words
- *           (2, tick, frames sent, instructions of all rc_node_rx calls of the tick, of those
+ *           (2, tick, frames sent, instructions of all rc_sim_io_rx calls of the tick, of those
  *           the SimTick ones (the control step), tick flags, node interval, node state) followed
  *           by the frames sent, 4 words each (CAN id, len, data bytes 0-3, data bytes 4-7); at the
  *           end a SUMMARY record (15, status, 10, then: ticks, frames received, frames sent,
@@ -33,6 +36,7 @@
 #include "rc_cm4.h"
 #include "rc_node.h"
 #include "rc_semihost.h"
+#include "rc_sim_io.h"
 #include "ringclimb.h"
 
 int main(void);
@@ -105,6 +109,7 @@ static const uint32_t *rc_next_record(bool *io_error)
 /* ---------------------------------------------------------------- the node and its HAL */
 
 static rc_node_t rc_node;
+static rc_sim_io_t rc_sim;
 static uint32_t rc_tx[RC_RP_TX_MAX * 4u]; /* the current tick's frames, 4 words each */
 static uint32_t rc_tx_n;
 static uint32_t rc_tx_dropped;
@@ -145,6 +150,7 @@ static int rc_hal_params_store(void *ctx, const rc_params_t *params)
 }
 
 static const rc_hal_t rc_hal = {NULL, rc_hal_can_send, rc_hal_params_store};
+static const rc_io_port_t rc_io = {&rc_sim, rc_sim_io_out};
 
 /* ---------------------------------------------------------------- the replay */
 
@@ -155,8 +161,8 @@ typedef struct {
     uint32_t ticks;
     uint32_t frames_in;
     uint32_t frames_out;
-    uint32_t instr_rx;   /* the current tick: every rc_node_rx */
-    uint32_t instr_ctrl; /* the current tick: the SimTick frames' rc_node_rx */
+    uint32_t instr_rx;   /* the current tick: every rc_sim_io_rx */
+    uint32_t instr_ctrl; /* the current tick: the SimTick frames' rc_sim_io_rx */
     uint32_t flags;
     uint32_t interval0;
     uint32_t fit_seq0;
@@ -172,8 +178,8 @@ static void rc_rp_tick_start(void)
     rc_st.instr_rx = 0;
     rc_st.instr_ctrl = 0;
     rc_st.flags = 0;
-    rc_st.interval0 = rc_node.interval;
-    rc_st.fit_seq0 = rc_node.io.fit_seq;
+    rc_st.interval0 = rc_node.ring.interval;
+    rc_st.fit_seq0 = rc_node.ring.fit_seq;
     rc_tx_n = 0;
     rc_tx_dropped = 0;
 }
@@ -187,12 +193,12 @@ static void rc_rp_frame(const uint32_t *rec, bool measure)
     rc_unpack4(rec[3], &data[4]);
     ++rc_st.frames_in;
     if (!measure) {
-        rc_node_rx(&rc_node, id, data, len);
+        rc_sim_io_rx(&rc_sim, id, data, len);
         return;
     }
     uint32_t count = 0;
     rc_cm4_clock_sample(&rc_t0);
-    rc_node_rx(&rc_node, id, data, len);
+    rc_sim_io_rx(&rc_sim, id, data, len);
     rc_cm4_clock_sample(&rc_t1);
     if (!rc_cm4_clock_elapsed(&rc_t0, &rc_t1, &count)) {
         rc_st.flags |= RC_RP_TF_CLOCK_ERROR;
@@ -205,10 +211,10 @@ static void rc_rp_frame(const uint32_t *rec, bool measure)
 
 static bool rc_rp_tick_end(uint32_t tick)
 {
-    if (rc_node.interval != rc_st.interval0) {
+    if (rc_node.ring.interval != rc_st.interval0) {
         rc_st.flags |= RC_RP_TF_INTERVAL;
     }
-    if (rc_node.io.fit_seq != rc_st.fit_seq0) {
+    if (rc_node.ring.fit_seq != rc_st.fit_seq0) {
         rc_st.flags |= RC_RP_TF_FIT;
     }
     if (rc_tx_dropped != 0u) {
@@ -221,7 +227,7 @@ static bool rc_rp_tick_end(uint32_t tick)
     head[3] = rc_st.instr_rx;
     head[4] = rc_st.instr_ctrl;
     head[5] = rc_st.flags;
-    head[6] = rc_node.interval;
+    head[6] = rc_node.ring.interval;
     head[7] = (uint32_t)rc_node.state;
     ++rc_st.ticks;
     rc_st.frames_out += rc_tx_n;
@@ -291,9 +297,10 @@ int main(void)
         return RC_RP_EXIT_IO;
     }
     if (status == 0) {
-        if (rc_node_init(&rc_node, (uint8_t)node_id, true, &rc_hal) != RC_OK) {
+        if (rc_node_init(&rc_node, (uint8_t)node_id, true, &rc_hal, &rc_io) != RC_OK) {
             status = RC_RP_EXIT_FORMAT;
         } else {
+            rc_sim_io_init(&rc_sim, &rc_node);
             status = rc_rp_run(measure);
         }
     }
@@ -308,8 +315,8 @@ int main(void)
     w[7] = rc_cm4_stack_used();
     w[8] = offset;
     w[9] = rc_cm4_clock_errors();
-    w[10] = rc_node.tx_errors;
-    w[11] = rc_node.rx_rejected;
+    w[10] = rc_node.bus.tx_errors;
+    w[11] = rc_node.bus.rx_rejected;
     w[12] = 0u;
     if (!rc_write_words(w, 3u + RC_RP_SUMMARY_WORDS)) {
         status = RC_RP_EXIT_IO;

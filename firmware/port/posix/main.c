@@ -1,7 +1,9 @@
 /* ringclimb firmware as a Linux process (the POSIX port).  One process stands in for one ring
  * controller: it owns the node core, connects it to a CAN bus (socketcand client or SocketCAN),
  * serves the console on a pseudo-terminal or on stdin/stdout, and keeps the parameters in a
- * non-volatile store (rc_nv.h over nv_file.h: two banks in one file, power-cut safe).
+ * non-volatile store (rc_nv.h over nv_file.h: two banks in one file, power-cut safe).  The
+ * ring's sensors, legs and clamp (the core's rc_io.h) are the HIL simulation's I/O frames on the
+ * same bus (firmware/port/sim/rc_sim_io.h), with either clock: this process has no other wiring.
  *
  *   ringfw [--node 1|2] [--can socketcand:HOST:PORT:BUS | socketcan:IFACE]
  *          --console pty|stdio [--params FILE] [--params-import TEXT] [--clock sim|wall]
@@ -23,6 +25,7 @@
 #include "params_file.h"
 #include "rc_console.h"
 #include "rc_node.h"
+#include "rc_sim_io.h"
 
 typedef struct {
     int console_in;
@@ -35,8 +38,10 @@ typedef struct {
     can_io_t can;
     bool have_can;
     rc_node_t node;
+    rc_sim_io_t sim;
     rc_console_t con;
     rc_hal_t hal;
+    rc_io_port_t io;
 } app_t;
 
 static volatile sig_atomic_t g_stop = 0;
@@ -153,7 +158,7 @@ static int load_params(app_t *app, const char *import_path)
 static void can_rx(void *ctx, uint32_t id, const uint8_t *data, uint8_t len)
 {
     app_t *app = ctx;
-    rc_node_rx(&app->node, id, data, len);
+    rc_sim_io_rx(&app->sim, id, data, len);
 }
 
 static int open_pty(app_t *app)
@@ -251,7 +256,7 @@ int main(int argc, char **argv)
     }
     if (export_path != NULL) {
         app.hal.ctx = &app;
-        rc_node_init(&app.node, (uint8_t)node_id, false, &app.hal);
+        rc_node_init(&app.node, (uint8_t)node_id, false, &app.hal, NULL);
         if (load_params(&app, import_path) != 0) {
             return 2;
         }
@@ -288,7 +293,10 @@ int main(int argc, char **argv)
     app.hal.ctx = &app;
     app.hal.can_send = hal_can_send;
     app.hal.params_store = hal_params_store;
-    rc_node_init(&app.node, (uint8_t)node_id, sim, &app.hal);
+    app.io.ctx = &app.sim;
+    app.io.out = rc_sim_io_out;
+    rc_node_init(&app.node, (uint8_t)node_id, sim, &app.hal, &app.io);
+    rc_sim_io_init(&app.sim, &app.node);
     if (load_params(&app, import_path) != 0) {
         return 2;
     }

@@ -34,6 +34,7 @@ POSIX_FLAGS:= $(WARN) -D_GNU_SOURCE -Ifirmware/src -Ifirmware/gen -Ifirmware/por
 # and the Cortex-M4 ports: freestanding like the core, built with the core's flags.
 SIM_SRC    := $(sort $(wildcard firmware/port/sim/*.c))
 SIM_HDR    := $(wildcard firmware/port/sim/*.h)
+LAYERING_OK:= $(BUILD)/layering.ok
 
 .PHONY: all venv firmware firmware-host firmware-san test test-fast bench demo lint clean distclean
 
@@ -58,8 +59,15 @@ firmware:
 	@echo "unknown TARGET=$(TARGET) (host or cortex-m4)" >&2; exit 2
 endif
 
-firmware-host: $(HOST_DIR)/ringfw $(HOST_DIR)/libringcore.so
-firmware-san: $(SAN_DIR)/ringfw $(SAN_DIR)/libringcore.so
+firmware-host: $(HOST_DIR)/ringfw $(HOST_DIR)/libringcore.so $(LAYERING_OK)
+firmware-san: $(SAN_DIR)/ringfw $(SAN_DIR)/libringcore.so $(LAYERING_OK)
+
+# The core's layering (firmware/check_layering.py): no include cycle, no uses cycle between its
+# modules (rc_node uses rc_ring, never the reverse), no port header and no simulation frame.
+$(LAYERING_OK): firmware/check_layering.py $(wildcard firmware/src/*.c firmware/src/*.h)
+	@mkdir -p $(@D)
+	$(PYTHON_SYS) firmware/check_layering.py
+	@touch $@
 
 CORE_OBJ_HOST := $(patsubst %.c,$(HOST_DIR)/obj/%.o,$(CORE_SRC))
 CORE_OBJ_PIC  := $(patsubst %.c,$(HOST_DIR)/pic/%.o,$(CORE_SRC) $(TEST_SRC))

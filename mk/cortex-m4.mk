@@ -7,8 +7,9 @@
 #       the node core: hil/replay.py), their .map/.lst, sizes.txt, symbols.txt, and
 #       obj/**.su (-fstack-usage) and obj/**.ci (-fcallgraph-info=su).
 #       The build fails when the core or an image uses floating point, the heap, or any libc or
-#       libgcc symbol outside the allowed lists (firmware/port/cortex-m4/check_symbols.sh), and
-#       when ringcore.elf exceeds the node budgets (flash 32 KiB, static RAM 8 KiB).
+#       libgcc symbol outside the allowed lists (firmware/port/cortex-m4/check_symbols.sh), when
+#       ringcore.elf exceeds the node budgets (flash 32 KiB, static RAM 8 KiB), and when the
+#       core's layering does not hold (firmware/check_layering.py, as for the host build).
 #   make test-target    the target tests (tests/test_target*.py) alone
 #   make bench-target   build/bench/target.json and the instructions-per-interval plot
 #
@@ -72,7 +73,7 @@ CM4_IMAGES   := $(CM4_DIR)/ringcore.elf $(CM4_DIR)/kernels.elf $(CM4_DIR)/replay
 
 .PHONY: firmware-cortex-m4 target-if-present test-target bench-target
 
-firmware-cortex-m4: $(CM4_IMAGES) $(CM4_DIR)/symbols.txt $(CM4_DIR)/sizes.txt
+firmware-cortex-m4: $(CM4_IMAGES) $(CM4_DIR)/symbols.txt $(CM4_DIR)/sizes.txt $(LAYERING_OK)
 
 # ---------------------------------------------------------------- compile
 $(CM4_DIR)/obj/firmware/src/%.o: firmware/src/%.c $(CORE_HDR) mk/cortex-m4.mk

@@ -59,8 +59,9 @@ typedef struct rc_node_s rc_node_t; /* rc_node.h */
  * 330° on the ring, rc_robot_t). */
 typedef struct {
     /* range_um[k]: the distance sensor k+1 measured along its beam, from the transducer toward
-     * the ring centre, in µm.  The sensor's range is 20,000..400,000 µm (robot sensor_min_um,
-     * sensor_max_um); readings outside it are taken in and fail the fit.  0..2^20-1 µm. */
+     * the ring centre, in µm, at the sensor's resolution (0.1 mm for the default sensors).  The
+     * sensor's range is 20,000..400,000 µm (robot sensor_min_um..sensor_max_um); a reading
+     * outside it is taken in and fails the fit. */
     int32_t range_um[RC_SENSORS];
     /* t_ms[k]: when sensor k+1's echo was timed (the port's clock, see Time); kept with the
      * reading. */

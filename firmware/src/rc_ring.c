@@ -8,7 +8,7 @@
 #include "ringclimb_e2e_ids.h"
 
 #define RC_RING_NEUTRAL_TOL_UM 2000 /* legs within this of each other: the neutral pose */
-#define RC_RING_STUCK_FRAMES 12u     /* a sensor unchanged this long while others change */
+#define RC_RING_STUCK_FRAMES 12u     /* reading sets with a sensor unchanged, others changing */
 
 #define RC_CLAMP_STATE_PERIOD_MS 50u
 #define RC_PROGRESS_PERIOD_MS 500u

@@ -28,7 +28,13 @@ TEST_SRC   := $(sort $(wildcard firmware/test/*.c))
 CORE_HDR   := $(wildcard firmware/src/*.h) $(wildcard firmware/gen/*.h) $(wildcard firmware/test/*.h)
 POSIX_SRC  := $(sort $(wildcard firmware/port/posix/*.c))
 POSIX_HDR  := $(wildcard firmware/port/posix/*.h)
-POSIX_FLAGS:= $(WARN) -D_GNU_SOURCE -Ifirmware/src -Ifirmware/gen -Ifirmware/port/posix
+POSIX_FLAGS:= $(WARN) -D_GNU_SOURCE -Ifirmware/src -Ifirmware/gen -Ifirmware/port/posix \
+              -Ifirmware/port/sim
+# The simulation's I/O frames (one implementation of the core's rc_io.h), shared by the POSIX
+# and the Cortex-M4 ports: freestanding like the core, built with the core's flags.
+SIM_SRC    := $(sort $(wildcard firmware/port/sim/*.c))
+SIM_HDR    := $(wildcard firmware/port/sim/*.h)
+LAYERING_OK:= $(BUILD)/layering.ok
 
 .PHONY: all venv firmware firmware-host firmware-san test test-fast bench demo lint clean distclean
 
@@ -53,15 +59,22 @@ firmware:
 	@echo "unknown TARGET=$(TARGET) (host or cortex-m4)" >&2; exit 2
 endif
 
-firmware-host: $(HOST_DIR)/ringfw $(HOST_DIR)/libringcore.so
-firmware-san: $(SAN_DIR)/ringfw $(SAN_DIR)/libringcore.so
+firmware-host: $(HOST_DIR)/ringfw $(HOST_DIR)/libringcore.so $(LAYERING_OK)
+firmware-san: $(SAN_DIR)/ringfw $(SAN_DIR)/libringcore.so $(LAYERING_OK)
+
+# The core's layering (firmware/check_layering.py): no include cycle, no uses cycle between its
+# modules (rc_node uses rc_ring, never the reverse), no port header and no simulation frame.
+$(LAYERING_OK): firmware/check_layering.py $(wildcard firmware/src/*.c firmware/src/*.h)
+	@mkdir -p $(@D)
+	$(PYTHON_SYS) firmware/check_layering.py
+	@touch $@
 
 CORE_OBJ_HOST := $(patsubst %.c,$(HOST_DIR)/obj/%.o,$(CORE_SRC))
 CORE_OBJ_PIC  := $(patsubst %.c,$(HOST_DIR)/pic/%.o,$(CORE_SRC) $(TEST_SRC))
 CORE_OBJ_SAN  := $(patsubst %.c,$(SAN_DIR)/obj/%.o,$(CORE_SRC))
 TEST_OBJ_SAN  := $(patsubst %.c,$(SAN_DIR)/obj/%.o,$(TEST_SRC))
-POSIX_OBJ_HOST:= $(patsubst %.c,$(HOST_DIR)/obj/%.o,$(POSIX_SRC))
-POSIX_OBJ_SAN := $(patsubst %.c,$(SAN_DIR)/obj/%.o,$(POSIX_SRC))
+POSIX_OBJ_HOST:= $(patsubst %.c,$(HOST_DIR)/obj/%.o,$(POSIX_SRC) $(SIM_SRC))
+POSIX_OBJ_SAN := $(patsubst %.c,$(SAN_DIR)/obj/%.o,$(POSIX_SRC) $(SIM_SRC))
 
 define core_rules
 $(HOST_DIR)/obj/firmware/$(1)/%.o: firmware/$(1)/%.c $(CORE_HDR) Makefile
@@ -78,12 +91,20 @@ $(eval $(call core_rules,src))
 $(eval $(call core_rules,gen))
 $(eval $(call core_rules,test))
 
-$(HOST_DIR)/obj/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) Makefile
+$(HOST_DIR)/obj/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) $(SIM_HDR) \
+                                         Makefile
 	@mkdir -p $(@D)
 	$(CC) $(POSIX_FLAGS) $(OPT) -c $< -o $@
-$(SAN_DIR)/obj/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) Makefile
+$(SAN_DIR)/obj/firmware/port/posix/%.o: firmware/port/posix/%.c $(CORE_HDR) $(POSIX_HDR) $(SIM_HDR) \
+                                        Makefile
 	@mkdir -p $(@D)
 	$(CC) $(POSIX_FLAGS) $(SAN) -c $< -o $@
+$(HOST_DIR)/obj/firmware/port/sim/%.o: firmware/port/sim/%.c $(CORE_HDR) $(SIM_HDR) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CORE_FLAGS) -Ifirmware/port/sim $(X86_NOFP) $(OPT) -c $< -o $@
+$(SAN_DIR)/obj/firmware/port/sim/%.o: firmware/port/sim/%.c $(CORE_HDR) $(SIM_HDR) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CORE_FLAGS) -Ifirmware/port/sim $(X86_NOFP) $(SAN) -c $< -o $@
 
 $(HOST_DIR)/ringfw: $(CORE_OBJ_HOST) $(POSIX_OBJ_HOST)
 	$(CC) $^ -o $@

@@ -102,23 +102,24 @@ SAN_ENV    := LD_PRELOAD=$(ASAN_RT) ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
               UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
               RINGCLIMB_CORE=$(SAN_DIR)/libringcore.so RINGCLIMB_FW=$(SAN_DIR)/ringfw
 PYTEST_ARGS ?=
+PY_PATHS   := ringclimb host hil protocol tests firmware/fuzz/make_corpus.py
 
 test: $(STAMP) firmware-host firmware-san
-	$(PY) -m ruff check host hil protocol tests
-	$(PY) -m protocol.generate --check
+	$(PY) -m ruff check $(PY_PATHS)
+	$(PY) -m ringclimb.protocol.generate --check
 	$(SAN_ENV) $(PY) -m pytest -q $(PYTEST_ARGS)
 
 bench: $(STAMP) firmware-host
 	@mkdir -p $(BUILD)/bench
 	RINGCLIMB_CORE=$(HOST_DIR)/libringcore.so RINGCLIMB_FW=$(HOST_DIR)/ringfw \
-	  $(PY) -m hil.bench --out $(BUILD)/bench
+	  $(PY) -m ringclimb.hil.bench --out $(BUILD)/bench
 
 # The main job: build everything and climb in the loop (report in build/sim/).
 demo: $(STAMP) firmware-host
-	$(PY) -m host.cli sim --out $(BUILD)/sim
+	$(PY) -m ringclimb sim --out $(BUILD)/sim
 
 lint: $(STAMP)
-	$(PY) -m ruff check host hil protocol tests
+	$(PY) -m ruff check $(PY_PATHS)
 
 clean:
 	rm -rf $(BUILD)

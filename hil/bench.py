@@ -1,5 +1,5 @@
 """``make bench``: every benchmark of the project, each writing ``<name>.json`` in ``--out`` and
-printing it.  ``python -m hil.bench [--only NAME ...] [--out DIR]``."""
+printing it.  ``python -m ringclimb.hil.bench [--only NAME ...] [--out DIR]``."""
 
 from __future__ import annotations
 
@@ -13,12 +13,12 @@ log = logging.getLogger(__name__)
 
 # name -> module with a main(argv) that writes <out>/<name>.json and prints it
 BENCHES = {
-    "accuracy": "hil.bench_accuracy",
-    "bus": "hil.bench_bus",
-    "target": "hil.bench_target",
-    "climb": "hil.bench_climb",
-    "sim": "hil.bench_sim",
-    "soak": "hil.soak",
+    "accuracy": "ringclimb.hil.bench_accuracy",
+    "bus": "ringclimb.hil.bench_bus",
+    "target": "ringclimb.hil.bench_target",
+    "climb": "ringclimb.hil.bench_climb",
+    "sim": "ringclimb.hil.bench_sim",
+    "soak": "ringclimb.hil.soak",
 }
 
 

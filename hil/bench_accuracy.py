@@ -1,6 +1,7 @@
 """Accuracy figures of the fixed-point core against the float64 references.
 
-``python -m hil.bench_accuracy [--poses N] [--out DIR]`` writes and prints ``accuracy.json``.
+``python -m ringclimb.hil.bench_accuracy [--poses N] [--out DIR]`` writes and prints
+``accuracy.json``.
 """
 
 from __future__ import annotations
@@ -13,12 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from hil.core import Core, to_q30
-from hil.reference.circle import circle_from_readings
-from hil.reference.ik import ik, random_workspace_poses
-from hil.reference.readings import beam_axis_readings_um
-from hil.reference.rotation import euler_zyx_deg
-from hil.robot import DEFAULT_ROBOT, UM, Robot
+from ringclimb.hil.core import Core, to_q30
+from ringclimb.hil.reference.circle import circle_from_readings
+from ringclimb.hil.reference.ik import ik, random_workspace_poses
+from ringclimb.hil.reference.readings import beam_axis_readings_um
+from ringclimb.hil.reference.rotation import euler_zyx_deg
+from ringclimb.hil.robot import DEFAULT_ROBOT, UM, Robot
 
 log = logging.getLogger(__name__)
 Q30 = float(1 << 30)
@@ -91,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("build/bench"))
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    from hil.reference.bench import fk_figures
+    from ringclimb.hil.reference.bench import fk_figures
 
     core = Core()
     robot = DEFAULT_ROBOT

@@ -1,8 +1,9 @@
 """Lock-step speed: the real-time factor of ``ringclimb sim`` and where each tick's wall time goes.
 
-``python -m hil.bench_sim [--out DIR] [--height MM] [--scenarios NAME ...] [--no-pin]`` runs each
-scenario (climbs capped at ``--height``, default: the whole scenario) exactly as ``ringclimb sim``
-does, trace and all (``--no-pin``: as ``ringclimb sim --no-pin``), and writes/prints ``sim.json``::
+``python -m ringclimb.hil.bench_sim [--out DIR] [--height MM] [--scenarios NAME ...] [--no-pin]``
+runs each scenario (climbs capped at ``--height``, default: the whole scenario) exactly as
+``ringclimb sim`` does, trace and all (``--no-pin``: as ``ringclimb sim --no-pin``), and
+writes/prints ``sim.json``::
 
     {"straight_tube": {"realtime_factor": ..., "us_per_tick": {"total": ..., "plant": ...}}}
 
@@ -28,8 +29,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from hil.scenario import load_scenario
-from hil.sim import DEFAULT_SCENARIO, Simulation
+from ringclimb.hil.scenario import load_scenario
+from ringclimb.hil.sim import DEFAULT_SCENARIO, Simulation
 
 
 def sim_figures(name: str, height_mm: float | None, colocate: bool = True) -> dict[str, Any]:

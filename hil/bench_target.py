@@ -1,9 +1,9 @@
 """Cortex-M4 figures of the firmware core: size, stack and instructions per kernel under QEMU.
 
-``python -m hil.bench_target --out build/bench [--scenario S --height H | --run DIR]`` builds the
-target (``make firmware TARGET=cortex-m4``), records the climb to replay (``OUT/replay_sim``),
-writes ``build/bench/target.json`` and ``instructions_per_interval.png`` and
-prints the JSON.
+``python -m ringclimb.hil.bench_target --out build/bench [--scenario S --height H | --run DIR]``
+builds the target (``make firmware TARGET=cortex-m4``), records the climb to replay
+(``OUT/replay_sim``), writes ``build/bench/target.json`` and ``instructions_per_interval.png``
+and prints the JSON.
 
 * ``flash_bytes`` / ``ram_bytes``: the node core image ``ringcore.elf`` (vectors + code + rodata +
   .data image; static .data + .bss, the stack reserve not included).
@@ -42,10 +42,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hil import replay as rp
-from hil import target as tgt
-from hil.core import RC_OK, ROOT, Core
-from hil.robot import DEFAULT_ROBOT
+from ringclimb.hil import replay as rp
+from ringclimb.hil import target as tgt
+from ringclimb.hil.core import RC_OK, ROOT, Core
+from ringclimb.hil.robot import DEFAULT_ROBOT
 
 log = logging.getLogger(__name__)
 
@@ -204,7 +204,7 @@ def replay_source(out: Path, scenario: str, height_mm: float) -> Path:
     run = out / "replay_sim"
     env = tgt.clean_env()
     env.setdefault("RINGCLIMB_FW", str(ROOT / "build" / "host" / "ringfw"))
-    cmd = [sys.executable, "-m", "host.cli", "sim", scenario, "--height", str(height_mm),
+    cmd = [sys.executable, "-m", "ringclimb", "sim", scenario, "--height", str(height_mm),
            "--out", str(run)]
     log.info("recording the climb to replay: %s", " ".join(cmd[2:]))
     proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800,

@@ -37,8 +37,8 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import ArrayLike
 
-from hil.plant.params import param
-from hil.plant.structures import Structure
+from ringclimb.hil.plant.params import param
+from ringclimb.hil.plant.structures import Structure
 
 FAULT_KINDS: dict[str, str] = {
     "sensor_no_echo": "one sensor returns no echo (a short window)",

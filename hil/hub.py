@@ -38,8 +38,8 @@ Details worth knowing:
   ``(SECS.USECS) BUS ID#DATA`` (the format of ``candump -L``; readable by ``cantools decode``
   and python-can's ``can.LogReader``), flushed after every batch.
 
-Run ``ringclimb hub`` or ``python -m hil.hub``; in-process use :class:`Hub` (``start()`` runs
-the loop in a thread, ``port`` is the bound port, ``stop()`` shuts down).
+Run ``ringclimb hub`` or ``python -m ringclimb.hil.hub``; in-process use :class:`Hub` (``start()``
+runs the loop in a thread, ``port`` is the bound port, ``stop()`` shuts down).
 """
 
 from __future__ import annotations
@@ -744,7 +744,7 @@ class Hub:
 
 # ---------------------------------------------------------------------- command line
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The hub's options (shared by ``ringclimb hub`` and ``python -m hil.hub``)."""
+    """The hub's options (shared by ``ringclimb hub`` and ``python -m ringclimb.hil.hub``)."""
     parser.add_argument("--host", default=DEFAULT_HOST,
                         help="address to listen on (default %(default)s, loopback only)")
     parser.add_argument("--port", type=int, default=DEFAULT_PORT,
@@ -787,7 +787,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m hil.hub",
+    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.hub",
                                      description="Virtual CAN hub (socketcand protocol).")
     add_arguments(parser)
     return run(parser.parse_args(argv))

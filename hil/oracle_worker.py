@@ -22,9 +22,9 @@ import sys
 from multiprocessing.connection import Connection
 from typing import Any
 
-from hil.oracles import Oracles, OracleStats
-from hil.robot import Robot
-from hil.simcodec import FastTelemetryDecoder
+from ringclimb.hil.oracles import Oracles, OracleStats
+from ringclimb.hil.robot import Robot
+from ringclimb.hil.simcodec import FastTelemetryDecoder
 
 log = logging.getLogger(__name__)
 

@@ -21,11 +21,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hil.reference.circle import circle_from_readings
-from hil.reference.ik import ik
-from hil.robot import UM, Robot
-from host.telemetry import CentringResult, IkLegs, IkPose
-from protocol.enums import FitMethod, FitStatus, IkVerdict, PoseFrame
+from ringclimb.hil.reference.circle import circle_from_readings
+from ringclimb.hil.reference.ik import ik
+from ringclimb.hil.robot import UM, Robot
+from ringclimb.host.telemetry import CentringResult, IkLegs, IkPose
+from ringclimb.protocol.enums import FitMethod, FitStatus, IkVerdict, PoseFrame
 
 log = logging.getLogger(__name__)
 Q30 = float(1 << 30)
@@ -102,7 +102,7 @@ class Oracles:
             return 0.0
         d_m = np.asarray(c.readings_um, dtype=np.float64) * UM
         if c.method == FitMethod.BEAM_AWARE:
-            from hil.reference.beam import beam_fit  # the beam-aware reference
+            from ringclimb.hil.reference.beam import beam_fit  # the beam-aware reference
 
             ref = beam_fit(self.robot, d_m)
         else:

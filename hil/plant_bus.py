@@ -17,12 +17,12 @@ from collections.abc import Callable
 
 import numpy as np
 
-from hil.faults import FaultInjector
-from hil.plant import Plant
-from hil.plant.native import InputLatch
-from hil.plant.plant import PlantOutputs
-from hil.simcodec import Codec
-from protocol.db import database
+from ringclimb.hil.faults import FaultInjector
+from ringclimb.hil.plant import Plant
+from ringclimb.hil.plant.native import InputLatch
+from ringclimb.hil.plant.plant import PlantOutputs
+from ringclimb.hil.simcodec import Codec
+from ringclimb.protocol.db import database
 
 _CACHE_MAX = 4096  # encoded payloads kept per frame (a bound; the cache starts over when full)
 _LEG_SET = tuple(f"Leg{i + 1}Set_10um" for i in range(6))

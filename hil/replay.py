@@ -1,7 +1,7 @@
 """Replay a recorded HIL run through the node core on the emulated Cortex-M4.
 
-``python -m hil.replay DIR`` (DIR holds the ``trace.log`` of ``ringclimb sim ... --out DIR``)
-derives each node's received frames from the trace, runs them through ``replay.elf``
+``python -m ringclimb.hil.replay DIR`` (DIR holds the ``trace.log`` of ``ringclimb sim ... --out
+DIR``) derives each node's received frames from the trace, runs them through ``replay.elf``
 (``firmware/port/cortex-m4/replay_main.c``) under QEMU and compares every frame the node sends
 with the frames that node sent in the recorded host run: they must be identical, frame for frame
 and in order.  With ``--icount`` the image also counts the instructions of every tick.
@@ -37,8 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hil import target as tgt
-from protocol.db import NODES, database
+from ringclimb.hil import target as tgt
+from ringclimb.protocol.db import NODES, database
 
 log = logging.getLogger(__name__)
 
@@ -187,7 +187,7 @@ def check_replayable(run_dir: Path) -> None:
     report = run_dir / "report.json"
     if not report.exists():
         return
-    from hil.scenario import ScenarioError, load_scenario
+    from ringclimb.hil.scenario import ScenarioError, load_scenario
 
     name = json.loads(report.read_text()).get("scenario")
     try:

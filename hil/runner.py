@@ -32,9 +32,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
-from hil.simcodec import Codec, FastE2EReceiver
-from protocol.db import database
-from protocol.e2e import E2ESender, Verdict
+from ringclimb.hil.simcodec import Codec, FastE2EReceiver
+from ringclimb.protocol.db import database
+from ringclimb.protocol.e2e import E2ESender, Verdict
 
 log = logging.getLogger(__name__)
 

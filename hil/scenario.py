@@ -52,14 +52,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from hil.faults import Fault
-from hil.plant.actuators import ClampConfig, LegConfig
-from hil.plant.params import describe_range, param
-from hil.plant.plant import Plant, PlantConfig, StartPose
-from hil.plant.sensors import SensorConfig
-from hil.plant.structures import STRUCTURE_KINDS, Structure, structure_fields
-from hil.reference.ik import neutral_height_range
-from hil.robot import UM, Robot
+from ringclimb.hil.faults import Fault
+from ringclimb.hil.plant.actuators import ClampConfig, LegConfig
+from ringclimb.hil.plant.params import describe_range, param
+from ringclimb.hil.plant.plant import Plant, PlantConfig, StartPose
+from ringclimb.hil.plant.sensors import SensorConfig
+from ringclimb.hil.plant.structures import STRUCTURE_KINDS, Structure, structure_fields
+from ringclimb.hil.reference.ik import neutral_height_range
+from ringclimb.hil.robot import UM, Robot
 
 log = logging.getLogger(__name__)
 
@@ -521,7 +521,7 @@ def _build_control(table: dict[str, Any], where: str) -> ControlConfig:
     cfg = typing.cast(ControlConfig, _build(ControlConfig, table, "[control]", where))
     if cfg.firmware:
         try:
-            from host.params import PARAM_IDS
+            from ringclimb.host.params import PARAM_IDS
         except ImportError:  # pragma: no cover - host tools not installed
             PARAM_IDS = None  # noqa: N806
         for k, v in cfg.firmware.items():

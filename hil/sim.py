@@ -24,23 +24,23 @@ from typing import Any
 
 import numpy as np
 
-from hil.faults import BumpedStructure, FaultInjector
-from hil.oracle_worker import OracleWorker
-from hil.oracles import Oracles
-from hil.plant import Plant
-from hil.plant_bus import PlantBus
-from hil.reference.ik import neutral_height_range
-from hil.robot import DEFAULT_ROBOT
-from hil.runner import LockStep, SimBus
-from hil.scenario import Command, Scenario, ScenarioError, list_scenarios, load_scenario
-from hil.simcodec import FastTelemetryDecoder
-from host.params import PARAM_IDS
-from host.seriallink import SerialLink
-from host.telemetry import CommandAck, FaultReport, Heartbeat, ParamReply, split_name
-from protocol.db import database, e2e_table
-from protocol.e2e import E2ESender, Verdict
-from protocol.e2e import check_bytes as e2e_check_bytes
-from protocol.enums import NodeState
+from ringclimb.hil.faults import BumpedStructure, FaultInjector
+from ringclimb.hil.oracle_worker import OracleWorker
+from ringclimb.hil.oracles import Oracles
+from ringclimb.hil.plant import Plant
+from ringclimb.hil.plant_bus import PlantBus
+from ringclimb.hil.reference.ik import neutral_height_range
+from ringclimb.hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.runner import LockStep, SimBus
+from ringclimb.hil.scenario import Command, Scenario, ScenarioError, list_scenarios, load_scenario
+from ringclimb.hil.simcodec import FastTelemetryDecoder
+from ringclimb.host.params import PARAM_IDS
+from ringclimb.host.seriallink import SerialLink
+from ringclimb.host.telemetry import CommandAck, FaultReport, Heartbeat, ParamReply, split_name
+from ringclimb.protocol.db import database, e2e_table
+from ringclimb.protocol.e2e import E2ESender, Verdict
+from ringclimb.protocol.e2e import check_bytes as e2e_check_bytes
+from ringclimb.protocol.enums import NodeState
 
 log = logging.getLogger(__name__)
 ROOT = Path(__file__).resolve().parent.parent

@@ -22,9 +22,15 @@ from typing import Any
 
 from cantools.database.can import Database, Message
 
-from host.telemetry import _SET_SIZES, Telemetry, TelemetryDecoder, split_name
-from protocol.db import E2E_COUNTER_BYTE, E2E_COUNTER_MASK, E2E_CRC_BYTE, database, e2e_table
-from protocol.e2e import CounterChecker, E2EReceiver, Verdict
+from ringclimb.host.telemetry import _SET_SIZES, Telemetry, TelemetryDecoder, split_name
+from ringclimb.protocol.db import (
+    E2E_COUNTER_BYTE,
+    E2E_COUNTER_MASK,
+    E2E_CRC_BYTE,
+    database,
+    e2e_table,
+)
+from ringclimb.protocol.e2e import CounterChecker, E2EReceiver, Verdict
 
 
 @dataclass(frozen=True)

@@ -28,9 +28,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-from hil.faults import FAULT_KINDS, Fault
-from hil.scenario import Scenario, load_scenario
-from hil.sim import Simulation
+from ringclimb.hil.faults import FAULT_KINDS, Fault
+from ringclimb.hil.scenario import Scenario, load_scenario
+from ringclimb.hil.sim import Simulation
 
 log = logging.getLogger(__name__)
 
@@ -158,8 +158,9 @@ BENCH_RUNS = 200
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m hil.soak [--runs N] [--seed S] [--out DIR]`` (``make bench``: N = 200)."""
-    parser = argparse.ArgumentParser(prog="python -m hil.soak")
+    """``python -m ringclimb.hil.soak [--runs N] [--seed S] [--out DIR]`` (``make bench``:
+    N = 200)."""
+    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.soak")
     register(parser.add_subparsers(dest="cmd", required=True))
     ns = parser.parse_args(["soak", "--runs", str(BENCH_RUNS), "--quiet", *(argv or [])])
     return int(ns.func(ns))

@@ -36,12 +36,12 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from hil.core import RC_OK, Core, to_q30
-from hil.core import ROOT as PROJECT_ROOT
-from hil.reference.circle import sensor_directions
-from hil.reference.ik import random_workspace_poses
-from hil.reference.rotation import euler_zyx_deg, random_rotations
-from hil.robot import UM, Robot
+from ringclimb.hil.core import RC_OK, Core, to_q30
+from ringclimb.hil.core import ROOT as PROJECT_ROOT
+from ringclimb.hil.reference.circle import sensor_directions
+from ringclimb.hil.reference.ik import random_workspace_poses
+from ringclimb.hil.reference.rotation import euler_zyx_deg, random_rotations
+from ringclimb.hil.robot import UM, Robot
 
 log = logging.getLogger(__name__)
 

@@ -1,6 +1,6 @@
 """Host side of ringclimb: the library that drives the robot (CAN or serial) and the CLI."""
 
-from host.link import (
+from ringclimb.host.link import (
     Ack,
     CommandRefusedError,
     Link,

@@ -35,7 +35,7 @@ import can
 from cantools.database.can import Database
 from cantools.database.errors import EncodeError
 
-from host.link import (
+from ringclimb.host.link import (
     Ack,
     CommandRefusedError,
     Link,
@@ -45,8 +45,8 @@ from host.link import (
     ParamError,
     parse_command,
 )
-from host.params import PARAM_IDS, param_id
-from host.telemetry import (
+from ringclimb.host.params import PARAM_IDS, param_id
+from ringclimb.host.telemetry import (
     CommandAck,
     Heartbeat,
     ParamReply,
@@ -54,7 +54,7 @@ from host.telemetry import (
     Telemetry,
     TelemetryDecoder,
 )
-from protocol import (
+from ringclimb.protocol import (
     NODES,
     TARGET_ALL,
     E2EReceiver,
@@ -64,7 +64,7 @@ from protocol import (
     e2e_info,
     encode,
 )
-from protocol.enums import Command, ParamOp, ParamStatus
+from ringclimb.protocol.enums import Command, ParamOp, ParamStatus
 
 log = logging.getLogger(__name__)
 

@@ -15,8 +15,8 @@ from typing import Any
 
 import serial
 
-from host.link import LinkError, LinkTimeoutError
-from host.seriallink import strip_crc, with_crc
+from ringclimb.host.link import LinkError, LinkTimeoutError
+from ringclimb.host.seriallink import strip_crc, with_crc
 
 
 def _readline(port: serial.SerialBase, timeout: float) -> str:

@@ -11,7 +11,7 @@ import abc
 from dataclasses import dataclass
 from types import TracebackType
 
-from protocol.enums import (
+from ringclimb.protocol.enums import (
     AckResult,
     ClampState,
     Command,

@@ -16,9 +16,9 @@ from typing import TextIO
 import can
 from cantools.database.can import Database
 
-from host.canlink import bus_peer_closed
-from host.telemetry import CentringResult, IkLegs, IkPose, Telemetry, TelemetryDecoder
-from protocol import E2EReceiver, Verdict, database, e2e_table, is_sim_id
+from ringclimb.host.canlink import bus_peer_closed
+from ringclimb.host.telemetry import CentringResult, IkLegs, IkPose, Telemetry, TelemetryDecoder
+from ringclimb.protocol import E2EReceiver, Verdict, database, e2e_table, is_sim_id
 
 
 class BusClosedError(ConnectionError):

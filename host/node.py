@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from host.canlink import DEFAULT_CHANNEL, DEFAULT_HUB_HOST, DEFAULT_HUB_PORT
+from ringclimb.host.canlink import DEFAULT_CHANNEL, DEFAULT_HUB_HOST, DEFAULT_HUB_PORT
 
 log = logging.getLogger(__name__)
 ROOT = Path(__file__).resolve().parent.parent

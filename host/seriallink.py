@@ -17,7 +17,7 @@ from collections.abc import Mapping
 import serial
 from crc import Calculator, Crc16
 
-from host.link import (
+from ringclimb.host.link import (
     Ack,
     CommandRefusedError,
     Link,
@@ -27,8 +27,8 @@ from host.link import (
     ParamError,
     parse_command,
 )
-from host.params import param_name
-from protocol.enums import (
+from ringclimb.host.params import param_name
+from ringclimb.protocol.enums import (
     AckResult,
     ClampState,
     Command,

@@ -14,8 +14,8 @@ from typing import Any
 
 from cantools.database.can import Database, Message
 
-from protocol import database
-from protocol.enums import (
+from ringclimb.protocol import database
+from ringclimb.protocol.enums import (
     AckResult,
     ClampAction,
     ClampState,

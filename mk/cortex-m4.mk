@@ -141,4 +141,4 @@ bench: bench-target
 
 bench-target: $(STAMP) firmware-host target-if-present
 	@mkdir -p $(BUILD)/bench
-	RINGCLIMB_CORE=$(HOST_DIR)/libringcore.so $(PY) -m hil.bench_target --out $(BUILD)/bench
+	RINGCLIMB_CORE=$(HOST_DIR)/libringcore.so $(PY) -m ringclimb.hil.bench_target --out $(BUILD)/bench

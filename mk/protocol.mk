@@ -2,7 +2,7 @@
 .PHONY: protocol protocol-check
 
 protocol: $(STAMP)
-	$(PY) -m protocol.generate
+	$(PY) -m ringclimb.protocol.generate
 
 protocol-check: $(STAMP)
-	$(PY) -m protocol.generate --check
+	$(PY) -m ringclimb.protocol.generate --check

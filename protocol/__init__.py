@@ -5,7 +5,7 @@
 Safety-relevant frames are E2E protected (:mod:`protocol.e2e`, definition in README.md).
 """
 
-from protocol.db import (
+from ringclimb.protocol.db import (
     DBC_PATH,
     E2E_COUNTER_BYTE,
     E2E_CRC_BYTE,
@@ -26,7 +26,7 @@ from protocol.db import (
     node_message,
     protocol_version,
 )
-from protocol.e2e import (
+from ringclimb.protocol.e2e import (
     CRC8_CHECK,
     CounterChecker,
     E2EReceiver,

@@ -32,7 +32,7 @@ import can
 import crc
 from cantools.database.can import Database
 
-from protocol.db import (
+from ringclimb.protocol.db import (
     E2E_COUNTER_BYTE,
     E2E_COUNTER_MASK,
     E2E_CRC_BYTE,

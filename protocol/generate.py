@@ -1,7 +1,7 @@
 """Generate the firmware's C pack/unpack code from ``protocol/ringclimb.dbc``.
 
-Run ``python -m protocol.generate`` (or ``make protocol``) after editing the DBC and commit the
-files it writes into ``firmware/gen/``:
+Run ``python -m ringclimb.protocol.generate`` (or ``make protocol``) after editing the DBC and
+commit the files it writes into ``firmware/gen/``:
 
 * ``ringclimb.h`` / ``ringclimb.c``: cantools' ``generate_c_source`` output with floating point
   disabled, post-processed for the freestanding firmware core (``-nostdinc -ffreestanding``,
@@ -31,8 +31,8 @@ from cantools.database.can import Database
 from cantools.database.can.c_source import camel_to_snake_case
 from cantools.database.can.c_source import generate as cantools_generate
 
-from protocol.db import DBC_PATH, E2E_COUNTER_BYTE, E2E_CRC_BYTE, e2e_table, load_database
-from protocol.db import protocol_version as dbc_protocol_version
+from ringclimb.protocol.db import DBC_PATH, E2E_COUNTER_BYTE, E2E_CRC_BYTE, e2e_table, load_database
+from ringclimb.protocol.db import protocol_version as dbc_protocol_version
 
 log = logging.getLogger(__name__)
 
@@ -234,7 +234,8 @@ def stale(out_dir: Path = DEFAULT_OUT, dbc: Path = DBC_PATH) -> list[str]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m protocol.generate", description=__doc__,
+    parser = argparse.ArgumentParser(prog="python -m ringclimb.protocol.generate",
+                                     description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--dbc", type=Path, default=DBC_PATH, help="DBC file")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory")
@@ -245,7 +246,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.check:
         bad = stale(args.out, args.dbc)
         for name in bad:
-            log.error("stale: %s (run python -m protocol.generate)", args.out / name)
+            log.error("stale: %s (run python -m ringclimb.protocol.generate)", args.out / name)
         return 1 if bad else 0
     for path in write(args.out, args.dbc):
         log.info("wrote %s", path)

@@ -11,10 +11,10 @@ from pathlib import Path
 import can
 import pytest
 
-from hil.core import ROOT, Core
-from hil.robot import DEFAULT_ROBOT, Robot
-from protocol.db import database
-from protocol.enums import ClampState
+from ringclimb.hil.core import ROOT, Core
+from ringclimb.hil.robot import DEFAULT_ROBOT, Robot
+from ringclimb.protocol.db import database
+from ringclimb.protocol.enums import ClampState
 
 # `make test` preloads the AddressSanitizer runtime so this Python process can load the sanitizer
 # build of the core.  It has done its work once the process runs; child processes (the cantools
@@ -47,7 +47,7 @@ def require_target() -> None:
     """Skip (loudly) without the Cortex-M4 toolchain and qemu; under CI=true that is a failure."""
     import logging
 
-    from hil import target as tgt
+    from ringclimb.hil import target as tgt
 
     reason = tgt.toolchain_missing()
     if reason is None:
@@ -61,7 +61,7 @@ def require_target() -> None:
 @pytest.fixture(scope="module")
 def build_dir() -> Path:
     """The target images, built once per module (requires the toolchain)."""
-    from hil import target as tgt
+    from ringclimb.hil import target as tgt
 
     require_target()
     return tgt.build()

@@ -17,15 +17,15 @@ from pathlib import Path
 import can
 import pytest
 
-from hil.hub import Hub, HubConfig
-from host import cli
-from host.canlink import CanLink, resolve_bus_config
-from host.link import CommandRefusedError, LinkTimeoutError, ParamError
-from host.monitor import Monitor, MonitorOptions
-from host.params import PARAM_IDS
-from host.telemetry import CentringResult, Heartbeat, IkLegs, IkPose, TelemetryDecoder
-from protocol import E2EReceiver, E2ESender, Verdict, database, protect_bytes
-from protocol.enums import (
+from ringclimb import cli
+from ringclimb.hil.hub import Hub, HubConfig
+from ringclimb.host.canlink import CanLink, resolve_bus_config
+from ringclimb.host.link import CommandRefusedError, LinkTimeoutError, ParamError
+from ringclimb.host.monitor import Monitor, MonitorOptions
+from ringclimb.host.params import PARAM_IDS
+from ringclimb.host.telemetry import CentringResult, Heartbeat, IkLegs, IkPose, TelemetryDecoder
+from ringclimb.protocol import E2EReceiver, E2ESender, Verdict, database, protect_bytes
+from ringclimb.protocol.enums import (
     AckResult,
     ClampState,
     Command,
@@ -542,7 +542,7 @@ def test_monitor_only_filter_and_count(rig: Rig) -> None:
 def test_monitor_cli_ctrl_c_exits_cleanly(rig: Rig) -> None:
     env = dict(os.environ)
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
-    proc = subprocess.Popen([sys.executable, "-m", "host.cli", "monitor", "--port",
+    proc = subprocess.Popen([sys.executable, "-m", "ringclimb", "monitor", "--port",
                              str(rig.port)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, env=env)
     try:

@@ -18,8 +18,8 @@ from pathlib import Path
 import can
 import pytest
 
-from hil.core import ROOT
-from host.canlink import open_bus
+from ringclimb.hil.core import ROOT
+from ringclimb.host.canlink import open_bus
 
 PY = sys.executable
 BUS = "vcan0"
@@ -39,7 +39,7 @@ class Setup:
 
     def cli(self, *args: str, timeout: float = 20) -> subprocess.CompletedProcess[str]:
         return subprocess.run(
-            [PY, "-m", "host.cli", *args, "--host", "127.0.0.1", "--port", str(self.port)],
+            [PY, "-m", "ringclimb", *args, "--host", "127.0.0.1", "--port", str(self.port)],
             capture_output=True,
             text=True,
             timeout=timeout,
@@ -52,7 +52,7 @@ def setup(tmp_path: Path, ringfw: Path) -> Iterator[Setup]:
     port = free_port()
     log = tmp_path / "hub.log"
     hub = subprocess.Popen(
-        [PY, "-m", "host.cli", "hub", "--port", str(port), "--log", str(log)],
+        [PY, "-m", "ringclimb", "hub", "--port", str(port), "--log", str(log)],
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,
@@ -61,7 +61,7 @@ def setup(tmp_path: Path, ringfw: Path) -> Iterator[Setup]:
     time.sleep(0.5)
     env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
     nodes = subprocess.Popen(
-        [PY, "-m", "host.cli", "node", "--hub-port", str(port), "--params-dir", str(tmp_path)],
+        [PY, "-m", "ringclimb", "node", "--hub-port", str(port), "--params-dir", str(tmp_path)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -124,7 +124,7 @@ def test_status_param_and_motion_from_the_cli(
 def test_console_command_drives_a_node(setup: Setup) -> None:
     for crc in ([], ["--crc"]):
         out = subprocess.run(
-            [PY, "-m", "host.cli", "console", setup.consoles[1], *crc],
+            [PY, "-m", "ringclimb", "console", setup.consoles[1], *crc],
             input="status\nfit 140 140 140\nget cond_max\n",
             capture_output=True,
             text=True,

@@ -12,7 +12,7 @@ import pytest
 import serial
 from crc import Calculator, Crc16
 
-from host.params import nv_read_store
+from ringclimb.host.params import nv_read_store
 
 CRC16 = Calculator(Crc16.IBM_3740)
 

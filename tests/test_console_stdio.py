@@ -11,10 +11,10 @@ from crc import Calculator, Crc16
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hil.reference.circle import circle_from_readings
-from hil.reference.ik import contour_check
-from hil.reference.rotation import euler_zyx_deg
-from hil.robot import UM, Robot
+from ringclimb.hil.reference.circle import circle_from_readings
+from ringclimb.hil.reference.ik import contour_check
+from ringclimb.hil.reference.rotation import euler_zyx_deg
+from ringclimb.hil.robot import UM, Robot
 
 TYPED_TOL_UM = 2.0
 CRC16 = Calculator(Crc16.IBM_3740)

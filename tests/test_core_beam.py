@@ -10,9 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
-from hil.core import RC_ERR_ARG, RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
-from hil.core_beam import RC_ERR_BEAM, fit_beam, fit_beam_batch, fit_beam_null
-from hil.reference.beam import (
+from ringclimb.hil.core import RC_ERR_ARG, RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
+from ringclimb.hil.core_beam import RC_ERR_BEAM, fit_beam, fit_beam_batch, fit_beam_null
+from ringclimb.hil.reference.beam import (
     BeamConfig,
     BeamFit,
     beam_fit,
@@ -22,8 +22,8 @@ from hil.reference.beam import (
     nearest_echo_readings_m,
     nearest_echo_readings_um,
 )
-from hil.reference.circle import sensor_directions
-from hil.robot import UM, Robot
+from ringclimb.hil.reference.circle import sensor_directions
+from ringclimb.hil.robot import UM, Robot
 
 TOL_UM = 1.0
 TOL_Q8_UM = 0.01

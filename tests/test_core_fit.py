@@ -6,10 +6,10 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hil.core import RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
-from hil.reference.circle import circle_from_readings
-from hil.reference.readings import beam_axis_readings_um
-from hil.robot import UM, Robot
+from ringclimb.hil.core import RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
+from ringclimb.hil.reference.circle import circle_from_readings
+from ringclimb.hil.reference.readings import beam_axis_readings_um
+from ringclimb.hil.robot import UM, Robot
 
 TOL_UM = 1.0
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hil.core import (
+from ringclimb.hil.core import (
     RC_ERR_JOINT_A,
     RC_ERR_JOINT_B,
     RC_ERR_LEG_LONG,
@@ -19,15 +19,15 @@ from hil.core import (
     Core,
     to_q30,
 )
-from hil.reference.ik import (
+from ringclimb.hil.reference.ik import (
     ContourCode,
     condition_number,
     contour_check,
     ik,
     random_workspace_poses,
 )
-from hil.reference.rotation import euler_zyx_deg, random_rotations
-from hil.robot import UM, Robot, evenly_spaced_robot
+from ringclimb.hil.reference.rotation import euler_zyx_deg, random_rotations
+from ringclimb.hil.robot import UM, Robot, evenly_spaced_robot
 
 Q30 = float(1 << 30)
 TOL_UM = 1.0

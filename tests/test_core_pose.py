@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from hil.core import RC_ERR_RANGE, RC_OK, Core, to_q30
-from hil.reference.pose import pose_step
-from hil.reference.rotation import euler_zyx_deg, random_rotations
+from ringclimb.hil.core import RC_ERR_RANGE, RC_OK, Core, to_q30
+from ringclimb.hil.reference.pose import pose_step
+from ringclimb.hil.reference.rotation import euler_zyx_deg, random_rotations
 
 Q30 = float(1 << 30)
 

@@ -2,7 +2,7 @@
 
 The address is read back from the kernel (/proc/net/tcp of the hub process's own listening
 socket), not from what the hub prints, for both entry points (`ringclimb hub` and
-`python -m hil.hub`)."""
+`python -m ringclimb.hil.hub`)."""
 
 from __future__ import annotations
 
@@ -31,8 +31,8 @@ def _ringclimb() -> list[str]:
     return [found]
 
 
-ENTRIES = {"ringclimb hub": [*_ringclimb(), "hub"], "python -m hil.hub": [sys.executable, "-m",
-                                                                          "hil.hub"]}
+ENTRIES = {"ringclimb hub": [*_ringclimb(), "hub"],
+           "python -m ringclimb.hil.hub": [sys.executable, "-m", "ringclimb.hil.hub"]}
 
 
 def _env() -> dict[str, str]:

@@ -14,13 +14,13 @@ import can
 import cantools
 import pytest
 
-from hil.hub import Hub, HubConfig
-from host.canlink import CanLink
-from host.link import CommandRefusedError, Link, ParamError
-from host.seriallink import SerialLink
-from protocol.db import database
-from protocol.e2e import protect
-from protocol.enums import AckResult, NodeState, ParamStatus, Role
+from ringclimb.hil.hub import Hub, HubConfig
+from ringclimb.host.canlink import CanLink
+from ringclimb.host.link import CommandRefusedError, Link, ParamError
+from ringclimb.host.seriallink import SerialLink
+from ringclimb.protocol.db import database
+from ringclimb.protocol.e2e import protect
+from ringclimb.protocol.enums import AckResult, NodeState, ParamStatus, Role
 
 BUS = "ringclimb"
 ClampInputs = Callable[[can.BusABC, dict[int, bool]], None]  # the conftest fixture

@@ -22,10 +22,10 @@ from typing import Any
 import can
 import pytest
 
-from hil.hub import Hub, HubConfig
-from protocol.db import database, e2e_table
-from protocol.e2e import protect
-from protocol.enums import AckResult, NodeState
+from ringclimb.hil.hub import Hub, HubConfig
+from ringclimb.protocol.db import database, e2e_table
+from ringclimb.protocol.e2e import protect
+from ringclimb.protocol.enums import AckResult, NodeState
 
 BUS = "ringclimb"
 STEP_US = 20_000

@@ -10,8 +10,8 @@ import struct
 
 import pytest
 
-from hil.core import Core
-from hil.core_nv import (
+from ringclimb.hil.core import Core
+from ringclimb.hil.core_nv import (
     BANK_BAD,
     BANK_BLANK,
     BANK_VALID,
@@ -19,7 +19,7 @@ from hil.core_nv import (
     RC_NV_ERR_NONE_VALID,
     NvSim,
 )
-from host.params import PARAM_IDS, nv_decode_bank, nv_read_store, nv_record, nv_record_len
+from ringclimb.host.params import PARAM_IDS, nv_decode_bank, nv_read_store, nv_record, nv_record_len
 
 BANK = 256  # small banks keep the exhaustive erase short; the core is generic over the size
 

@@ -14,13 +14,13 @@ from pathlib import Path
 import can
 import pytest
 
-from hil.hub import Hub, HubConfig
-from host.canlink import CanLink
-from host.link import CommandRefusedError
-from host.params import NV_FILE_BANK_SIZE, NV_FILE_SIZE, nv_read_store, nv_record_len
-from host.telemetry import FaultReport, Heartbeat, TelemetryDecoder
-from protocol.db import database
-from protocol.enums import AckResult, FaultBit, FaultCode
+from ringclimb.hil.hub import Hub, HubConfig
+from ringclimb.host.canlink import CanLink
+from ringclimb.host.link import CommandRefusedError
+from ringclimb.host.params import NV_FILE_BANK_SIZE, NV_FILE_SIZE, nv_read_store, nv_record_len
+from ringclimb.host.telemetry import FaultReport, Heartbeat, TelemetryDecoder
+from ringclimb.protocol.db import database
+from ringclimb.protocol.enums import AckResult, FaultBit, FaultCode
 
 BUS = "ringclimb"
 

@@ -6,18 +6,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hil.oracle_worker import OracleWorker
-from hil.robot import DEFAULT_ROBOT
-from protocol.db import database
-from protocol.enums import FitMethod, FitStatus
+from ringclimb.hil.oracle_worker import OracleWorker
+from ringclimb.hil.robot import DEFAULT_ROBOT
+from ringclimb.protocol.db import database
+from ringclimb.protocol.enums import FitMethod, FitStatus
 
 
 def _centring_frames(n: int, rng: np.random.Generator) -> list[tuple[int, bytes, float]]:
     """``n`` Centring sets of node 1 (six frames each): readings around 100 mm, a fit that is
     right to a few µm or off by up to a millimetre (so some sets fail the 1 µm tolerance),
     either method."""
-    from hil.reference.beam import beam_fit
-    from hil.reference.circle import circle_from_readings
+    from ringclimb.hil.reference.beam import beam_fit
+    from ringclimb.hil.reference.circle import circle_from_readings
 
     msg = database().get_message_by_name("Centring_N1")
     out = []

@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hil.plant import Plant, PlantConfig
-from hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig
-from hil.plant.structures import StraightTube
-from hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.plant import Plant, PlantConfig
+from ringclimb.hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig
+from ringclimb.hil.plant.structures import StraightTube
+from ringclimb.hil.robot import DEFAULT_ROBOT
 
 ROBOT = DEFAULT_ROBOT
 MM = 1e-3

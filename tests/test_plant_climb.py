@@ -10,12 +10,12 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hil.plant import Plant, PlantOutputs
-from hil.plant.sensors import SensorConfig
-from hil.reference.circle import circle_from_readings
-from hil.reference.ik import contour_check, ik
-from hil.reference.pose import pose_step
-from hil.scenario import list_scenarios, load_scenario
+from ringclimb.hil.plant import Plant, PlantOutputs
+from ringclimb.hil.plant.sensors import SensorConfig
+from ringclimb.hil.reference.circle import circle_from_readings
+from ringclimb.hil.reference.ik import contour_check, ik
+from ringclimb.hil.reference.pose import pose_step
+from ringclimb.hil.scenario import list_scenarios, load_scenario
 
 
 def _inverse(p: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

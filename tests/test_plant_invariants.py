@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from hil.plant import InvariantMonitor, Plant, PlantConfig, TickState, check_tick
-from hil.plant.actuators import LegConfig
-from hil.plant.structures import Bend, StraightTube
-from hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.plant import InvariantMonitor, Plant, PlantConfig, TickState, check_tick
+from ringclimb.hil.plant.actuators import LegConfig
+from ringclimb.hil.plant.structures import Bend, StraightTube
+from ringclimb.hil.robot import DEFAULT_ROBOT
 
 ROBOT = DEFAULT_ROBOT
 L_OK = np.full(6, 0.45)
@@ -146,8 +146,8 @@ def test_plant_ring_contact_and_true_centring_error() -> None:
 def test_true_centring_error_on_a_bend_tilted_ring() -> None:
     """A ring in the arc, tilted and shifted: the local model's section agrees with the exact
     centre line's crossing of the ring plane."""
-    from hil.plant.structures import ring_frame_on
-    from hil.reference.rotation import euler_zyx_deg
+    from ringclimb.hil.plant.structures import ring_frame_on
+    from ringclimb.hil.reference.rotation import euler_zyx_deg
 
     b = Bend()
     plant = Plant(b)
@@ -166,7 +166,7 @@ def test_the_monitors_quick_test_passes_exactly_the_ticks_without_findings() -> 
     random states near every limit (stroke ± its tolerance, the dead band, zero gaps, NaN) the
     quick test passes a state only when check_tick finds nothing, and passes every state
     without findings that has no NaN."""
-    from hil.plant.invariants import _all_hold
+    from ringclimb.hil.plant.invariants import _all_hold
 
     rng = np.random.default_rng(11)
     lo, hi = ROBOT.leg_min_um * 1e-6, ROBOT.leg_max_um * 1e-6

@@ -7,14 +7,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hil.plant import Plant, PlantConfig
-from hil.plant.kinematics import PoseSolver, swapped
-from hil.plant.structures import Bend, StraightTube
-from hil.reference.bench import valid_workspace_poses
-from hil.reference.fk import fk, joint_positions_b
-from hil.reference.ik import ik
-from hil.reference.rotation import euler_zyx_deg, random_small_rotations, rotation_angle_deg
-from hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.plant import Plant, PlantConfig
+from ringclimb.hil.plant.kinematics import PoseSolver, swapped
+from ringclimb.hil.plant.structures import Bend, StraightTube
+from ringclimb.hil.reference.bench import valid_workspace_poses
+from ringclimb.hil.reference.fk import fk, joint_positions_b
+from ringclimb.hil.reference.ik import ik
+from ringclimb.hil.reference.rotation import (
+    euler_zyx_deg,
+    random_small_rotations,
+    rotation_angle_deg,
+)
+from ringclimb.hil.robot import DEFAULT_ROBOT
 
 ROBOT = DEFAULT_ROBOT
 

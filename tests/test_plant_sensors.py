@@ -13,11 +13,18 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from hil.plant.sensors import SensorConfig, SensorSchedule, UltrasonicModel
-from hil.plant.structures import Bend, Helix, PalmTrunk, StraightTube, TiltedTube, ring_frame_on
-from hil.reference.readings import beam_axis_readings_m
-from hil.reference.rotation import euler_zyx_deg
-from hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.plant.sensors import SensorConfig, SensorSchedule, UltrasonicModel
+from ringclimb.hil.plant.structures import (
+    Bend,
+    Helix,
+    PalmTrunk,
+    StraightTube,
+    TiltedTube,
+    ring_frame_on,
+)
+from ringclimb.hil.reference.readings import beam_axis_readings_m
+from ringclimb.hil.reference.rotation import euler_zyx_deg
+from ringclimb.hil.robot import DEFAULT_ROBOT
 
 ROBOT = DEFAULT_ROBOT
 MODEL = UltrasonicModel(ROBOT)

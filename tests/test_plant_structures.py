@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hil.plant.structures import (
+from ringclimb.hil.plant.structures import (
     STRUCTURE_KINDS,
     Bend,
     Helix,
@@ -23,7 +23,7 @@ from hil.plant.structures import (
     TiltedTube,
     ring_frame_on,
 )
-from hil.reference.rotation import euler_zyx_deg
+from ringclimb.hil.reference.rotation import euler_zyx_deg
 
 ALL = [cls() for cls in STRUCTURE_KINDS.values()]
 IDS = [s.kind for s in ALL]

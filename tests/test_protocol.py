@@ -10,8 +10,8 @@ from cantools.database.can import Message
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import protocol
-from protocol import (
+from ringclimb import protocol
+from ringclimb.protocol import (
     CRC8_CHECK,
     CounterChecker,
     E2EReceiver,
@@ -25,7 +25,7 @@ from protocol import (
     protect,
     protect_bytes,
 )
-from protocol.enums import SIGNAL_ENUMS
+from ringclimb.protocol.enums import SIGNAL_ENUMS
 
 SAFETY_MESSAGES = {
     "HostCommand", "CommandAck_N1", "CommandAck_N2", "ClampRequest_N1", "ClampRequest_N2",

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from protocol import CounterChecker, Verdict, database, e2e_crc, e2e_table, protect_bytes
-from protocol import generate as gen
+from ringclimb.protocol import CounterChecker, Verdict, database, e2e_crc, e2e_table, protect_bytes
+from ringclimb.protocol import generate as gen
 
 ROOT = Path(__file__).resolve().parent.parent
 GEN = ROOT / "firmware" / "gen"
@@ -104,7 +104,7 @@ def test_generated_files_are_fresh(tmp_path: Path) -> None:
         fresh = (tmp_path / name).read_text(encoding="utf-8")
         if not committed.exists() or committed.read_text(encoding="utf-8") != fresh:
             stale.append(name)
-    assert not stale, f"stale generated files {stale}: run `python -m protocol.generate`"
+    assert not stale, f"stale generated files {stale}: run `python -m ringclimb.protocol.generate`"
     assert gen.stale() == []
 
 

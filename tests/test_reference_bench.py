@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import json
 
-from hil.reference.bench import fk_figures, workspace_figures
-from hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.reference.bench import fk_figures, workspace_figures
+from ringclimb.hil.robot import DEFAULT_ROBOT
 
 
 def test_fk_figures_small_run() -> None:

@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from hil.reference.circle import (
+from ringclimb.hil.reference.circle import (
     circle_from_readings,
     circumcircle,
     fit_circle_lsq,
@@ -16,7 +16,7 @@ from hil.reference.circle import (
     sensor_directions,
     sensor_points,
 )
-from hil.robot import DEFAULT_ROBOT, UM
+from ringclimb.hil.robot import DEFAULT_ROBOT, UM
 
 EXACT_TOL_M = 1e-9
 

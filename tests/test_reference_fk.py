@@ -8,8 +8,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hil.reference.bench import valid_workspace_poses
-from hil.reference.fk import (
+from ringclimb.hil.reference.bench import valid_workspace_poses
+from ringclimb.hil.reference.fk import (
     FKConfig,
     det_sign,
     fk,
@@ -18,9 +18,9 @@ from hil.reference.fk import (
     perturb_poses,
     same_assembly,
 )
-from hil.reference.ik import contour_check, ik
-from hil.reference.rotation import euler_zyx_deg, rotation_angle_deg
-from hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.reference.ik import contour_check, ik
+from ringclimb.hil.reference.rotation import euler_zyx_deg, rotation_angle_deg
+from ringclimb.hil.robot import DEFAULT_ROBOT
 
 POSE_TOL_M = 1e-8  # ring-B joint centres after convergence to 1e-9 m on the legs (cond ≤ 4)
 MIRROR_Z = np.diag([1.0, 1.0, -1.0])

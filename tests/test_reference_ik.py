@@ -9,7 +9,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hil.reference.ik import (
+from ringclimb.hil.reference.ik import (
     ContourCode,
     WorkspaceSpec,
     condition_number,
@@ -21,8 +21,8 @@ from hil.reference.ik import (
     neutral_pose,
     random_workspace_poses,
 )
-from hil.reference.rotation import euler_zyx_deg, rot_z, rotvec_to_matrix
-from hil.robot import DEFAULT_ROBOT, UM, Robot, evenly_spaced_robot
+from ringclimb.hil.reference.rotation import euler_zyx_deg, rot_z, rotvec_to_matrix
+from ringclimb.hil.robot import DEFAULT_ROBOT, UM, Robot, evenly_spaced_robot
 
 LEN_TOL_M = 1e-12  # float64 leg lengths of the same formula, different evaluation order
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from hil.reference.bench import valid_workspace_poses
-from hil.reference.fk import FKConfig, fk_batch, joint_positions_b, perturb_poses
-from hil.reference.ik import ik, random_workspace_poses
-from hil.reference.multibody import (
+from ringclimb.hil.reference.bench import valid_workspace_poses
+from ringclimb.hil.reference.fk import FKConfig, fk_batch, joint_positions_b, perturb_poses
+from ringclimb.hil.reference.ik import ik, random_workspace_poses
+from ringclimb.hil.reference.multibody import (
     N_CONSTRAINTS,
     N_COORDS,
     N_DRIVING,
@@ -25,8 +25,8 @@ from hil.reference.multibody import (
     rod_body,
     solve,
 )
-from hil.reference.rotation import euler_zyx_deg, quat_to_matrix
-from hil.robot import DEFAULT_ROBOT, evenly_spaced_robot
+from ringclimb.hil.reference.rotation import euler_zyx_deg, quat_to_matrix
+from ringclimb.hil.robot import DEFAULT_ROBOT, evenly_spaced_robot
 
 AGREE_TOL_M = 1e-9
 

@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hil.reference.rotation import (
+from ringclimb.hil.reference.rotation import (
     axis_angle_deg,
     euler_zyx_deg,
     matrix_to_euler_zyx_deg,

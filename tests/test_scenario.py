@@ -10,11 +10,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from hil.plant.structures import PalmTrunk
-from hil.reference.ik import contour_check
-from hil.reference.rotation import rot_y, rot_z
-from hil.robot import DEFAULT_ROBOT
-from hil.scenario import (
+from ringclimb.hil.plant.structures import PalmTrunk
+from ringclimb.hil.reference.ik import contour_check
+from ringclimb.hil.reference.rotation import rot_y, rot_z
+from ringclimb.hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.scenario import (
     MIN_CURVATURE_RADIUS_M,
     SCENARIO_DIR,
     Scenario,

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from hil.core import ROOT
-from hil.scenario import list_scenarios
+from ringclimb.hil.core import ROOT
+from ringclimb.hil.scenario import list_scenarios
 
 
 def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int, *extra: str) -> dict:
@@ -26,7 +26,7 @@ def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int, *extra: str)
         [
             sys.executable,
             "-m",
-            "host.cli",
+            "ringclimb",
             "sim",
             scenario,
             "--height",
@@ -85,8 +85,8 @@ def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
 def _run(ringfw: Path, monkeypatch: pytest.MonkeyPatch, *commands: tuple) -> dict:
     import dataclasses
 
-    from hil.scenario import Command, load_scenario
-    from hil.sim import Simulation
+    from ringclimb.hil.scenario import Command, load_scenario
+    from ringclimb.hil.sim import Simulation
 
     monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
     sc = load_scenario("straight_tube")
@@ -97,7 +97,7 @@ def _run(ringfw: Path, monkeypatch: pytest.MonkeyPatch, *commands: tuple) -> dic
 
 
 def test_placement_uses_only_the_allowed_cpus(monkeypatch: pytest.MonkeyPatch) -> None:
-    from hil import sim
+    from ringclimb.hil import sim
 
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {3, 5, 6}, raising=False)
     assert sim.placement() == ({3}, {5, 6})
@@ -111,20 +111,20 @@ def test_a_pinned_run_leaves_the_callers_affinity_as_it_was(
 ) -> None:
     before = os.sched_getaffinity(0)
     seen: list[set[int]] = []
-    import hil.sim
+    import ringclimb.hil.sim
 
-    run = hil.sim.Simulation._run
+    run = ringclimb.hil.sim.Simulation._run
 
-    def spy(self: hil.sim.Simulation, *args: object) -> object:
+    def spy(self: ringclimb.hil.sim.Simulation, *args: object) -> object:
         seen.append(os.sched_getaffinity(0))
         seen.extend(os.sched_getaffinity(p.pid) for p in self._procs.values())
         return run(self, *args)
 
-    monkeypatch.setattr(hil.sim.Simulation, "_run", spy)
+    monkeypatch.setattr(ringclimb.hil.sim.Simulation, "_run", spy)
     r = _run(ringfw, monkeypatch, (0.5, "climb", 10.0))
     assert r["reached_height_mm"] >= 5.0
     assert os.sched_getaffinity(0) == before
-    place = hil.sim.placement()
+    place = ringclimb.hil.sim.placement()
     if place is None:
         assert seen == [before] * 3
     else:
@@ -171,10 +171,10 @@ def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
 
 def recheck_oracles(trace: Path, scenario: str):
     """The oracles over a trace's Centring/IkPose/IkLegs frames, in this process."""
-    from hil.oracle_worker import OracleWorker
-    from hil.scenario import load_scenario
-    from host.telemetry import split_name
-    from protocol.db import database
+    from ringclimb.hil.oracle_worker import OracleWorker
+    from ringclimb.hil.scenario import load_scenario
+    from ringclimb.host.telemetry import split_name
+    from ringclimb.protocol.db import database
 
     db = database()
     ids = {m.frame_id for m in db.messages

@@ -11,8 +11,8 @@ import threading
 
 import pytest
 
-from hil import runner
-from hil.runner import SIM_TICK, TRACE_TICKS, LockStep, SimBus
+from ringclimb.hil import runner
+from ringclimb.hil.runner import SIM_TICK, TRACE_TICKS, LockStep, SimBus
 
 STEP_DONE_ID = {1: 0x7E1, 2: 0x7E2}
 HEARTBEAT_ID = {1: 0x081, 2: 0x082}

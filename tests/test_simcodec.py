@@ -7,10 +7,10 @@ import random
 
 import pytest
 
-from hil.simcodec import Codec, FastE2EReceiver, FastTelemetryDecoder, crc8_autosar
-from host.telemetry import TelemetryDecoder
-from protocol.db import database
-from protocol.e2e import CRC8_CHECK, E2EReceiver, E2ESender, Verdict
+from ringclimb.hil.simcodec import Codec, FastE2EReceiver, FastTelemetryDecoder, crc8_autosar
+from ringclimb.host.telemetry import TelemetryDecoder
+from ringclimb.protocol.db import database
+from ringclimb.protocol.e2e import CRC8_CHECK, E2EReceiver, E2ESender, Verdict
 
 DB = database()
 

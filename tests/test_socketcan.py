@@ -54,7 +54,7 @@ def iface() -> Iterator[str]:
 def test_node_on_socketcan(iface: str, ringfw: Path) -> None:
     import can
 
-    from host.canlink import CanLink
+    from ringclimb.host.canlink import CanLink
 
     node = subprocess.Popen(
         [str(ringfw), "--node", "1", "--can", f"socketcan:{iface}", "--console", "pty"],

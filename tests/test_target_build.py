@@ -11,8 +11,8 @@ import logging
 import subprocess
 from pathlib import Path
 
-from hil import target as tgt
-from hil.core import ROOT
+from ringclimb.hil import target as tgt
+from ringclimb.hil.core import ROOT
 
 log = logging.getLogger(__name__)
 

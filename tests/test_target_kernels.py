@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hil import target as tgt
-from hil.core import (
+from ringclimb.hil import target as tgt
+from ringclimb.hil.core import (
     RC_ERR_DEGENERATE,
     RC_ERR_JOINT_A,
     RC_ERR_JOINT_B,
@@ -28,7 +28,7 @@ from hil.core import (
     RC_OK,
     Core,
 )
-from hil.robot import Robot, evenly_spaced_robot
+from ringclimb.hil.robot import Robot, evenly_spaced_robot
 
 log = logging.getLogger(__name__)
 

@@ -17,10 +17,10 @@ from pathlib import Path
 
 import pytest
 
-from hil import replay as rp
-from hil import target as tgt
-from hil.core import ROOT
-from protocol.db import database
+from ringclimb.hil import replay as rp
+from ringclimb.hil import target as tgt
+from ringclimb.hil.core import ROOT
+from ringclimb.protocol.db import database
 
 log = logging.getLogger(__name__)
 
@@ -36,7 +36,7 @@ def run_dir(build_dir: Path, ringfw: Path, tmp_path_factory: pytest.TempPathFact
     out = tmp_path_factory.mktemp("replay") / "sim"
     env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
     proc = subprocess.run(
-        [sys.executable, "-m", "host.cli", "sim", "straight_tube", "--height", "150", "--out",
+        [sys.executable, "-m", "ringclimb", "sim", "straight_tube", "--height", "150", "--out",
          str(out)], capture_output=True, text=True, timeout=300, cwd=ROOT, env=env, check=False,
     )  # fmt: skip
     report = json.loads((out / "report.json").read_text())

@@ -12,14 +12,12 @@ Only seed-* files are rewritten; regress-* files (inputs that once found a bug) 
 from __future__ import annotations
 
 import struct
-import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
+from ringclimb.protocol.db import database, e2e_table
+from ringclimb.protocol.e2e import protect
 
-from protocol.db import database, e2e_table  # noqa: E402
-from protocol.e2e import protect  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
 
 CORPUS = ROOT / "firmware" / "fuzz" / "corpus"
 

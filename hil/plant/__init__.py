@@ -11,9 +11,9 @@ time is kept as integer microseconds so runs reproduce bit for bit).
 * :mod:`hil.plant.invariants` — the per-tick safety invariants and the true centring error.
 """
 
-from hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig
-from hil.plant.invariants import InvariantMonitor, TickState, Violation, check_tick
-from hil.plant.plant import (
+from ringclimb.hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig
+from ringclimb.hil.plant.invariants import InvariantMonitor, TickState, Violation, check_tick
+from ringclimb.hil.plant.plant import (
     Plant,
     PlantConfig,
     PlantInputs,
@@ -22,8 +22,8 @@ from hil.plant.plant import (
     SensorEvent,
     StartPose,
 )
-from hil.plant.sensors import SensorConfig, SensorSchedule, UltrasonicModel
-from hil.plant.structures import (
+from ringclimb.hil.plant.sensors import SensorConfig, SensorSchedule, UltrasonicModel
+from ringclimb.hil.plant.structures import (
     STRUCTURE_KINDS,
     Bend,
     Helix,

@@ -30,8 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.plant.params import param
-from hil.robot import UM, Robot
+from ringclimb.hil.plant.params import param
+from ringclimb.hil.robot import UM, Robot
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

@@ -1,4 +1,4 @@
-"""Timing figures of the plant (``python -m hil.plant.bench`` prints JSON; the lead wires it into
+"""Timing figures of the plant (``python -m ringclimb.hil.plant.bench`` prints JSON; not part of
 ``make bench``). Each figure is the best of several repeats (µs per call), so a busy machine
 inflates it less."""
 
@@ -14,14 +14,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from hil.plant import native
-from hil.plant.plant import Plant
-from hil.plant.sensors import UltrasonicModel
-from hil.plant.structures import STRUCTURE_KINDS, ring_frame_on
-from hil.reference.ik import ik
-from hil.reference.rotation import euler_zyx_deg
-from hil.robot import DEFAULT_ROBOT
-from hil.scenario import load_scenario
+from ringclimb.hil.plant import native
+from ringclimb.hil.plant.plant import Plant
+from ringclimb.hil.plant.sensors import UltrasonicModel
+from ringclimb.hil.plant.structures import STRUCTURE_KINDS, ring_frame_on
+from ringclimb.hil.reference.ik import ik
+from ringclimb.hil.reference.rotation import euler_zyx_deg
+from ringclimb.hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.scenario import load_scenario
 
 log = logging.getLogger(__name__)
 

@@ -24,9 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hil.plant.native import FK_REASONS, FKKernel, Native
-from hil.reference.fk import FKConfig, fk
-from hil.robot import Robot
+from ringclimb.hil.plant.native import FK_REASONS, FKKernel, Native
+from ringclimb.hil.reference.fk import FKConfig, fk
+from ringclimb.hil.robot import Robot
 
 FloatArray = NDArray[np.float64]
 

@@ -13,7 +13,7 @@ library is built; otherwise it runs the Python reference (a log line says so).
 On a rough structure the cone evaluates the bark only on the rays that can be the nearest echo
 (rigorous bounds on the others, no trigonometry or a polynomial cosine); ``pg_cone_range_all``
 evaluates it on every ray, the definition the pruned reading equals bit for bit (the tests
-compare them; ``python -m hil.plant.bench`` times both).
+compare them; ``python -m ringclimb.hil.plant.bench`` times both).
 """
 
 # ruff: noqa: N803, N806
@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hil.plant.structures import LocalTube, PalmTrunk, Structure
+from ringclimb.hil.plant.structures import LocalTube, PalmTrunk, Structure
 
 FloatArray = NDArray[np.float64]
 log = logging.getLogger(__name__)
@@ -421,7 +421,7 @@ class InputLatch:
     NAMES = ("SimLegSet123_N1", "SimLegSet456_N1", "SimClampOut_N1", "SimClampOut_N2")
 
     def __init__(self, native: Native, db: Any) -> None:
-        from protocol.db import e2e_table
+        from ringclimb.protocol.db import e2e_table
 
         self.lib = native.lib
         n = int(self.lib.pg_bus_layout())

@@ -31,16 +31,16 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.plant import native as plant_native
-from hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig, LegFaultHook
-from hil.plant.invariants import InvariantMonitor, TickState, Violation
-from hil.plant.kinematics import PoseSolver, swapped
-from hil.plant.native import EV_WIDTH, PlantKernels, PoseBuffer, StepState
-from hil.plant.params import param
-from hil.plant.sensors import SensorConfig, UltrasonicModel
-from hil.plant.structures import LocalTube, Structure, ring_frame_on
-from hil.reference.ik import ik
-from hil.robot import DEFAULT_ROBOT, UM, Robot
+from ringclimb.hil.plant import native as plant_native
+from ringclimb.hil.plant.actuators import Clamp, ClampConfig, LegActuators, LegConfig, LegFaultHook
+from ringclimb.hil.plant.invariants import InvariantMonitor, TickState, Violation
+from ringclimb.hil.plant.kinematics import PoseSolver, swapped
+from ringclimb.hil.plant.native import EV_WIDTH, PlantKernels, PoseBuffer, StepState
+from ringclimb.hil.plant.params import param
+from ringclimb.hil.plant.sensors import SensorConfig, UltrasonicModel
+from ringclimb.hil.plant.structures import LocalTube, Structure, ring_frame_on
+from ringclimb.hil.reference.ik import ik
+from ringclimb.hil.robot import DEFAULT_ROBOT, UM, Robot
 
 FloatArray = NDArray[np.float64]
 

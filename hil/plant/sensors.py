@@ -40,10 +40,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hil.plant.native import ConeKernel, Native
-from hil.plant.params import param
-from hil.plant.structures import LocalTube
-from hil.robot import UM, Robot
+from ringclimb.hil.plant.native import ConeKernel, Native
+from ringclimb.hil.plant.params import param
+from ringclimb.hil.plant.structures import LocalTube
+from ringclimb.hil.robot import UM, Robot
 
 FloatArray = NDArray[np.float64]
 

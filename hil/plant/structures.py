@@ -48,8 +48,8 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.plant.params import param
-from hil.reference.rotation import axis_angle_deg
+from ringclimb.hil.plant.params import param
+from ringclimb.hil.reference.rotation import axis_angle_deg
 
 FloatArray = NDArray[np.float64]
 

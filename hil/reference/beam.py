@@ -36,8 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.reference.circle import sensor_directions
-from hil.robot import UM, Robot
+from ringclimb.hil.reference.circle import sensor_directions
+from ringclimb.hil.robot import UM, Robot
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int32]

@@ -9,10 +9,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hil.reference.fk import FKConfig, fk_batch, joint_positions_b, perturb_poses
-from hil.reference.ik import ContourCode, contour_check, ik, random_workspace_poses
-from hil.reference.multibody import fk_multibody
-from hil.robot import Robot
+from ringclimb.hil.reference.fk import FKConfig, fk_batch, joint_positions_b, perturb_poses
+from ringclimb.hil.reference.ik import ContourCode, contour_check, ik, random_workspace_poses
+from ringclimb.hil.reference.multibody import fk_multibody
+from ringclimb.hil.robot import Robot
 
 log = logging.getLogger(__name__)
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.robot import UM, Robot
+from ringclimb.hil.robot import UM, Robot
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

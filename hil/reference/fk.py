@@ -35,14 +35,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.reference.ik import jacobian, leg_units
-from hil.reference.rotation import (
+from ringclimb.hil.reference.ik import jacobian, leg_units
+from ringclimb.hil.reference.rotation import (
     random_small_rotations,
     random_unit_vectors,
     rotation_angle_deg,
     rotvec_to_matrix,
 )
-from hil.robot import Robot
+from ringclimb.hil.robot import Robot
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

@@ -29,8 +29,8 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.reference.rotation import random_rotations
-from hil.robot import UM, Robot
+from ringclimb.hil.reference.rotation import random_rotations
+from ringclimb.hil.robot import UM, Robot
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]

@@ -58,9 +58,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.reference.ik import leg_units
-from hil.reference.rotation import matrix_to_quat, quat_to_matrix, skew
-from hil.robot import Robot
+from ringclimb.hil.reference.ik import leg_units
+from ringclimb.hil.reference.rotation import matrix_to_quat, quat_to_matrix, skew
+from ringclimb.hil.robot import Robot
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

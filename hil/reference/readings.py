@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hil.reference.circle import sensor_directions
-from hil.robot import UM, Robot
+from ringclimb.hil.reference.circle import sensor_directions
+from ringclimb.hil.robot import UM, Robot
 
 
 def beam_axis_readings_m(

@@ -1,10 +1,13 @@
-"""The ``ringclimb`` command line.
+"""The ``ringclimb`` command line (``python -m ringclimb``).
+
+This is the one module that uses both the host library (:mod:`ringclimb.host`: the bus, the
+nodes, the consoles) and the harness (:mod:`ringclimb.hil`: the hub, ``sim``, ``soak``).
 
 Subcommands are added by *registrars*: functions ``register(subparsers)`` that add one or more
 subparsers and set ``func`` (``func(args) -> int`` is the exit code). :data:`REGISTRARS` lists
 this module's; :data:`OPTIONAL_REGISTRARS` names ``module:function`` registrars that are used
-when their module exists (e.g. ``host.node:register`` for ``ringclimb node``), so other modules
-add subcommands without editing this file.
+when their module exists (e.g. ``ringclimb.host.node:register`` for ``ringclimb node``), so other
+modules add subcommands without editing this file.
 
 Exit codes: 0 success, 1 refused or failed (the node said no), 2 usage, 3 no answer / no bus.
 """
@@ -20,11 +23,18 @@ from typing import Any
 
 import can
 
-from host.canlink import DEFAULT_CHANNEL, DEFAULT_HUB_HOST, DEFAULT_HUB_PORT, CanLink, open_bus
-from host.link import CommandRefusedError, LinkError, LinkTimeoutError, ParamError
-from host.params import param_name
-from protocol import NODES
-from protocol.enums import Command
+from ringclimb import __version__
+from ringclimb.host.canlink import (
+    DEFAULT_CHANNEL,
+    DEFAULT_HUB_HOST,
+    DEFAULT_HUB_PORT,
+    CanLink,
+    open_bus,
+)
+from ringclimb.host.link import CommandRefusedError, LinkError, LinkTimeoutError, ParamError
+from ringclimb.host.params import param_name
+from ringclimb.protocol import NODES
+from ringclimb.protocol.enums import Command
 
 log = logging.getLogger(__name__)
 
@@ -34,11 +44,11 @@ Registrar = Callable[[Subparsers], None]
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_NO_ANSWER = 0, 1, 2, 3
 
 OPTIONAL_REGISTRARS: tuple[str, ...] = (
-    "host.node:register",
-    "host.console:register",
-    "host.seriallink:register",
-    "hil.sim:register",
-    "hil.soak:register",
+    "ringclimb.host.node:register",
+    "ringclimb.host.console:register",
+    "ringclimb.host.seriallink:register",
+    "ringclimb.hil.sim:register",
+    "ringclimb.hil.soak:register",
 )
 
 
@@ -105,7 +115,7 @@ def _with_link(func: Callable[[CanLink, argparse.Namespace], int]) -> Callable[
 
 # ---------------------------------------------------------------------- hub
 def register_hub(sub: Subparsers) -> None:
-    from hil import hub
+    from ringclimb.hil import hub
 
     p = sub.add_parser("hub", help="run the virtual CAN hub (socketcand protocol)",
                        description=(hub.__doc__ or "").split("\n\n")[0])
@@ -115,7 +125,7 @@ def register_hub(sub: Subparsers) -> None:
 
 # ---------------------------------------------------------------------- monitor
 def _run_monitor(args: argparse.Namespace) -> int:
-    from host.monitor import BusClosedError, Monitor, MonitorOptions
+    from ringclimb.host.monitor import BusClosedError, Monitor, MonitorOptions
 
     try:
         bus = bus_from_args(args)
@@ -269,6 +279,7 @@ def build_parser(registrars: Iterable[Registrar] | None = None) -> argparse.Argu
     parser = argparse.ArgumentParser(prog="ringclimb",
                                      description="Drive and inspect the ringclimb robot.")
     parser.add_argument("-v", "--verbose", action="count", default=0, help="more logging")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="subcommand", required=True, metavar="COMMAND")
     if registrars is None:
         registrars = [*REGISTRARS, *_optional_registrars(OPTIONAL_REGISTRARS)]

@@ -1,0 +1,86 @@
+"""The installed package: one import package ``ringclimb`` whose parts keep their folders
+(``host/``, ``hil/``, ``protocol/``), its data files, and its entry points."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from importlib.metadata import version
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+#: the repository folder of each part of the package
+PARTS = {"ringclimb": "ringclimb", "ringclimb.host": "host", "ringclimb.hil": "hil",
+         "ringclimb.protocol": "protocol"}
+
+
+def _child_env() -> dict[str, str]:
+    """The environment without the test run's sanitizer preload."""
+    env = dict(os.environ)
+    for key in ("LD_PRELOAD", "ASAN_OPTIONS", "UBSAN_OPTIONS"):
+        env.pop(key, None)
+    return env
+
+
+def _source_modules() -> set[str]:
+    """Every module file of the package's folders, as its path inside the wheel."""
+    out = set()
+    for package, folder in PARTS.items():
+        base = ROOT / folder
+        prefix = package.replace(".", "/")
+        for path in base.rglob("*.py"):
+            rel = path.relative_to(base)
+            if "__pycache__" in rel.parts:
+                continue
+            out.add(f"{prefix}/{rel.as_posix()}")
+    return out
+
+
+def test_the_wheel_holds_one_package_with_every_module_and_its_data(tmp_path: Path) -> None:
+    src = tmp_path / "src"
+    src.mkdir()
+    shutil.copy2(ROOT / "pyproject.toml", src)
+    for folder in PARTS.values():
+        shutil.copytree(ROOT / folder, src / folder,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    out = tmp_path / "wheel"
+    proc = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", str(src), "--no-deps", "--no-build-isolation",
+         "--quiet", "-w", str(out)],
+        capture_output=True, text=True, timeout=300, env=_child_env(), check=False)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    (wheel,) = out.glob("ringclimb-*.whl")
+    names = set(zipfile.ZipFile(wheel).namelist())
+    top = {n.split("/", 1)[0] for n in names if ".dist-info/" not in n}
+    assert top == {"ringclimb"}
+    missing = _source_modules() - names
+    assert not missing, f"modules not in the wheel (list their packages in pyproject): {missing}"
+    assert "ringclimb/protocol/ringclimb.dbc" in names
+    scenarios = {f"ringclimb/hil/scenarios/{p.name}"
+                 for p in (ROOT / "hil" / "scenarios").glob("*.toml")}
+    assert scenarios and scenarios <= names
+    entry_points = next(n for n in names if n.endswith(".dist-info/entry_points.txt"))
+    text = zipfile.ZipFile(wheel).read(entry_points).decode()
+    assert "ringclimb = ringclimb.cli:main" in text
+
+
+def test_python_m_ringclimb_is_the_command_line() -> None:
+    proc = subprocess.run([sys.executable, "-m", "ringclimb", "--version"], capture_output=True,
+                          text=True, timeout=60, env=_child_env(), check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == f"ringclimb {version('ringclimb')}"
+
+
+def test_the_parts_import_from_the_installed_package() -> None:
+    import ringclimb
+    import ringclimb.hil.scenario
+    import ringclimb.host.link
+    import ringclimb.protocol.db
+
+    assert ringclimb.__version__ == version("ringclimb")
+    assert Path(ringclimb.host.link.__file__).parent == ROOT / "host"
+    assert ringclimb.protocol.db.DBC_PATH.is_file()
+    assert ringclimb.hil.scenario.list_scenarios()

@@ -22,7 +22,7 @@ from typing import Any
 
 from cantools.database.can import Database, Message
 
-from ringclimb.host.telemetry import _SET_SIZES, Telemetry, TelemetryDecoder, split_name
+from ringclimb.host.telemetry import Telemetry, TelemetryDecoder, split_name
 from ringclimb.protocol.db import (
     E2E_COUNTER_BYTE,
     E2E_COUNTER_MASK,
@@ -296,8 +296,4 @@ class FastTelemetryDecoder(TelemetryDecoder):
         msg, base, node = entry
         if len(data) != msg.length:
             raise ValueError(f"{msg.name}: {len(data)} bytes, DBC says {msg.length}")
-        values = self._codec.decode(frame_id, data)
-        if base in _SET_SIZES:
-            obj = self._assemble(msg, base, node or 1, values, timestamp)
-            return [obj] if obj is not None else []
-        return [self._single(msg.name, base, node, values, timestamp)]
+        return self.from_values(msg, base, node, self._codec.decode(frame_id, data), timestamp)

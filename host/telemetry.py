@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Final
 
 from cantools.database.can import Database, Message
 
@@ -226,7 +226,8 @@ Telemetry = (
     | FaultReport | ParamRequest | ParamReply | CentringResult | IkPose | IkLegs | SimFrame
 )
 
-_SET_SIZES = {"Centring": 6, "IkPose": 13, "IkLegs": 6}
+#: values per telemetry set (one frame each, indexed 0..size-1), by the set's message base name
+SET_SIZES: Final[dict[str, int]] = {"Centring": 6, "IkPose": 13, "IkLegs": 6}
 
 
 @dataclass
@@ -275,7 +276,14 @@ class TelemetryDecoder:
         sig = msg.decode(data, decode_choices=False, scaling=False)
         values = {k: int(v) for k, v in sig.items()}
         base, node = split_name(msg.name)
-        if base in _SET_SIZES:
+        return self.from_values(msg, base, node, values, timestamp)
+
+    def from_values(self, msg: Message, base: str, node: int | None, values: dict[str, int],
+                    timestamp: float = 0.0) -> list[Telemetry]:
+        """The objects of one frame of ``msg`` from its raw (unscaled) signal values; ``base``
+        and ``node`` are ``split_name(msg.name)``.  What :meth:`decode` does once the payload
+        is unpacked, for a decoder that unpacks frames its own way."""
+        if base in SET_SIZES:
             obj = self._assemble(msg, base, node or 1, values, timestamp)
             return [obj] if obj is not None else []
         return [self._single(msg.name, base, node, values, timestamp)]
@@ -326,7 +334,7 @@ class TelemetryDecoder:
         st.values[index] = _mux_value(msg, v)
         st.common = {k: val for k, val in v.items() if k in
                      ("FitStatus", "Method", "Valid", "Used", "Verdict", "Frame", "LimitMask")}
-        size = _SET_SIZES[base]
+        size = SET_SIZES[base]
         if len(st.values) < size or any(i not in st.values for i in range(size)):
             return None
         vals = [st.values[i] for i in range(size)]

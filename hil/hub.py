@@ -7,7 +7,8 @@ Every client connects, is greeted with ``< hi >``, opens a bus by name (``< open
 ``< frame ID SECS.USECS DATA >`` (ID as 3 or 8 upper-case hex digits, DATA one run of hex
 digits, empty for DLC 0), in the order it received them, and never back to the sender.
 python-can's stock ``socketcand`` interface (``can.Bus(interface="socketcand", host=...,
-port=..., channel=BUS, tcp_tune=True)``) and tools built on it connect unchanged.
+port=..., channel=BUS, tcp_tune=True)``) and tools built on it connect unchanged.  The
+elements are read and written by :mod:`hil.socketcand`, as on the lock-step runner's bus.
 
 Also understood: ``< echo >`` (answered ``< echo >``), ``< bcmmode >`` (stop receiving frames),
 and ``< send ... >`` before ``< rawmode >`` (sends without receiving, as socketcand's BCM mode).
@@ -63,6 +64,8 @@ from pathlib import Path
 from types import FrameType
 from typing import IO
 
+from ringclimb.hil import socketcand as sc
+
 log = logging.getLogger(__name__)
 
 DEFAULT_HOST = "127.0.0.1"
@@ -70,28 +73,9 @@ DEFAULT_PORT = 29536
 
 _FRAME_SLOT = 64  #: frame lines are left-padded with spaces to this many bytes (pad_frames)
 _PADDING = b" " * _FRAME_SLOT
-_HELLO = b"< hi >"
-_OK = b"< ok >"
-_ECHO = b"< echo >"
 _RECV_SIZE = 1 << 16
 
-_ID_STD_RE = re.compile(rb"[0-9A-Fa-f]{1,3}")
-_ID_EXT_RE = re.compile(rb"[0-9A-Fa-f]{8}")
 _BUS_RE = re.compile(rb"[A-Za-z0-9_.\-]{1,16}")
-_HEX_DIGITS = b"0123456789abcdefABCDEF"
-
-
-def _hex_byte_table() -> dict[bytes, int]:
-    table: dict[bytes, int] = {}
-    for a in _HEX_DIGITS:
-        table[bytes((a,))] = int(chr(a), 16)
-        for b in _HEX_DIGITS:
-            table[bytes((a, b))] = int(chr(a) + chr(b), 16)
-    return table
-
-
-_HEX_BYTE = _hex_byte_table()
-_DLC = {bytes((d,)): int(chr(d)) for d in b"012345678"}
 
 
 def frame_bits(dlc: int, extended: bool = False) -> int:
@@ -395,7 +379,7 @@ class Hub:
                 self._stats.clients_accepted += 1
                 self._stats.clients_now = len(self._clients)
             log.debug("client %s connected", client.addr)
-            self._queue(client, _HELLO)
+            self._queue(client, sc.HELLO)
 
     def _close(self, client: _Client, why: str) -> None:
         if client.state == _CLOSED:
@@ -478,8 +462,7 @@ class Hub:
         with self._stats_lock:
             self._stats.errors_sent += 1
         log.debug("client %s: error %s", client.addr, reason)
-        text = reason.encode("ascii", "replace").replace(b"<", b"?").replace(b">", b"?")
-        self._queue(client, b"< error " + text + b" >")
+        self._queue(client, sc.error_element(reason))
 
     def _flush(self) -> None:
         if self._log_dirty and self._log_file is not None:
@@ -525,38 +508,18 @@ class Hub:
     def _handle_input(self, client: _Client, chunk: bytes) -> None:
         buf = client.inbuf
         buf += chunk
-        max_line = self.config.max_line
-        pos = 0
-        end = len(buf)
+        items, pos = sc.scan(buf, self.config.max_line)
         now = time.monotonic()
-        while pos < end and client.state != _CLOSED:
-            lt = buf.find(b"<", pos)
-            if lt < 0:
-                if bytes(buf[pos:]).strip():
-                    self._error(client, "garbage outside messages")
-                pos = end
-                break
-            if lt > pos and bytes(buf[pos:lt]).strip():
-                self._error(client, "garbage outside messages")
-            gt = buf.find(b">", lt)
-            if gt < 0:
-                if end - lt > max_line:
-                    self._error(client, "line too long")
-                    self._close(client, "line too long")
-                    return
-                pos = lt
-                break
-            if gt - lt > max_line:
-                self._error(client, "line too long")
-                self._close(client, "line too long")
+        for item in items:
+            if client.state == _CLOSED:
                 return
-            inner = buf.find(b"<", lt + 1, gt)
-            if inner >= 0:
-                self._error(client, "malformed message")
-                pos = inner
-                continue
-            self._command(client, bytes(buf[lt + 1 : gt]), now)
-            pos = gt + 1
+            if isinstance(item, sc.Malformed):
+                self._error(client, item.reason)
+                if item.fatal:
+                    self._close(client, item.reason)
+                    return
+            else:
+                self._command(client, item, now)
         if client.state != _CLOSED:
             del buf[:pos]
 
@@ -586,7 +549,7 @@ class Hub:
             bus.members += 1
             client.bus = bus
             client.state = _OPEN
-            self._queue(client, _OK)
+            self._queue(client, sc.OK)
             return
         if verb == b"rawmode":
             if client.state == _NEW:
@@ -598,7 +561,7 @@ class Hub:
                 if self.config.raw_grace_s > 0:
                     client.hold_until = now + self.config.raw_grace_s
                     self._holding.add(client)
-            self._queue(client, _OK)
+            self._queue(client, sc.OK)
             return
         if verb == b"bcmmode":
             if client.state == _NEW:
@@ -609,47 +572,20 @@ class Hub:
                 client.state = _OPEN
                 client.held.clear()
                 self._holding.discard(client)
-            self._queue(client, _OK)
+            self._queue(client, sc.OK)
             return
         if verb == b"echo" and len(words) == 1:
-            self._queue(client, _ECHO)
+            self._queue(client, sc.ECHO)
             return
         self._error(client, "unsupported command " + verb[:16].decode("ascii", "replace"))
 
     def _send(self, client: _Client, words: list[bytes], now: float) -> None:
-        if len(words) < 3:
-            self._error(client, "send needs ID LEN [DATA]")
-            return
-        id_tok = words[1]
-        if _ID_STD_RE.fullmatch(id_tok):
-            can_id = int(id_tok, 16)
-            if can_id > 0x7FF:
-                self._error(client, "standard id above 7FF")
-                return
-            extended = False
-            id_text = b"%03X" % can_id
-        elif _ID_EXT_RE.fullmatch(id_tok):
-            can_id = int(id_tok, 16)
-            if can_id > 0x1FFFFFFF:
-                self._error(client, "extended id above 1FFFFFFF")
-                return
-            extended = True
-            id_text = b"%08X" % can_id
-        else:
-            self._error(client, "bad id")
-            return
-        dlc = _DLC.get(words[2])
-        if dlc is None:
-            self._error(client, "bad length")
-            return
-        if len(words) - 3 != dlc:
-            self._error(client, "length does not match data")
-            return
         try:
-            data = bytes([_HEX_BYTE[w] for w in words[3:]])
-        except KeyError:
-            self._error(client, "bad data byte")
+            can_id, extended, data = sc.parse_send(words)
+        except sc.ElementError as exc:
+            self._error(client, str(exc))
             return
+        id_text = sc.id_text(can_id, extended)
         bus = client.bus
         assert bus is not None
         self._stats.frames_in += 1
@@ -670,7 +606,7 @@ class Hub:
             self._log_file.write(
                 f"({secs}.{usecs:06d}) {bus.name} {id_text.decode()}#{hexdata.decode()}\n")
             self._log_dirty = True
-        line = b"< frame %b %d.%06d %b >" % (id_text, secs, usecs, hexdata)
+        line = sc.frame_element(id_text, secs, usecs, hexdata)
         if self.config.pad_frames and len(line) < _FRAME_SLOT:
             line = _PADDING[len(line):] + line
         n = 0

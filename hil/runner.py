@@ -32,6 +32,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
+from ringclimb.hil import socketcand as sc
 from ringclimb.hil.simcodec import Codec, FastE2EReceiver
 from ringclimb.protocol.db import database
 from ringclimb.protocol.e2e import E2ESender, Verdict
@@ -43,21 +44,9 @@ STEP_DONE = {0x7E1: 1, 0x7E2: 2}
 _TICK_FMT = struct.Struct("<II")
 _ACCEPTED = frozenset((Verdict.OK, Verdict.INITIAL))
 TRACE_TICKS = 64  # ticks formatted and written to the trace at once
-_FRAME_HEAD: dict[int, bytes] = {}  # frame id -> b"< frame ID " (ids up to 0x7FF)
-
-
-def frame_lines(frames: list[tuple[int, bytes]], stamp: bytes) -> list[bytes]:
-    """``< frame ID STAMP DATA >`` per frame (the socketcand rawmode form a node reads)."""
-    heads = _FRAME_HEAD
-    out = []
-    for fid, data in frames:
-        head = heads.get(fid)
-        if head is None:
-            head = b"< frame %03X " % fid
-            if 0 <= fid <= 0x7FF:
-                heads[fid] = head
-        out.append(b"%s%s %s >" % (head, stamp, hexlify(data).upper()))
-    return out
+HANDSHAKE_MAX = 256  # longest handshake element, bytes from '<' to '>'
+#: the send heads a peer's short way knows at most: every standard id with 0..8 bytes
+_SEND_HEADS_MAX = (sc.STANDARD_ID_MAX + 1) * 9
 
 
 def senders_by_id() -> dict[int, int]:
@@ -80,6 +69,10 @@ class _Peer:
         self.buf = b""
         self.relay: list[bytes] = []  # frame lines from the other node for the next batch
         self.malformed = 0
+        #: b"< send ID LEN" (as the firmware writes it) -> (frame id, the element's length up to
+        #: its ">", its spaces: every third character from the one after LEN, LEN); learnt from
+        #: the elements the general parse took (SimBus._parse)
+        self.heads: dict[bytes, tuple[int, int, bytes, int]] = {}
         self.node = 0  # which node (1, 2), from its SimStepDone; 0 until known
         self.io_timeout: float | None = None  # the kernel's send/receive timeout, once set
 
@@ -112,15 +105,17 @@ class _Peer:
             raise ConnectionError(f"node at {self.addr} closed its bus connection")
         self.buf += chunk
 
-    def element(self, deadline: float) -> bytes:
-        """The next ``< ... >`` element (handshake only)."""
+    def element(self, deadline: float) -> list[bytes]:
+        """The words of the next element (handshake only; anything malformed before it is
+        skipped)."""
         while True:
-            start = self.buf.find(b"<")
-            end = self.buf.find(b">", start + 1)
-            if start >= 0 and end > start:
-                elem = self.buf[start:end + 1]
-                self.buf = self.buf[end + 1:]
-                return elem
+            items, used = sc.scan(self.buf, HANDSHAKE_MAX, limit=1)
+            self.buf = self.buf[used:]
+            for item in items:
+                if not isinstance(item, sc.Malformed):
+                    return item.split()
+                if item.fatal:
+                    raise ConnectionError(f"node at {self.addr}: {item.reason}")
             self.recv(deadline)
 
     def recv(self, deadline: float) -> None:
@@ -137,32 +132,41 @@ class _Peer:
         self.buf += chunk
 
 
-#: b"< send ID LEN" (as the nodes write it) -> (frame id, the element's length up to its
-#: ">", its spaces: every third character from the one after LEN, LEN); filled as heads are
-#: seen
-_SEND_HEADS: dict[bytes, tuple[int, int, bytes, int]] = {}
-
-
 def _parse_send(peer: _Peer, part: bytes) -> tuple[int, bytes] | None:
-    """One ``< send ID LEN B0 .. `` element (without its ``>``): the frame, or None when
-    malformed (counted and logged)."""
-    words = part.split(None, 4)  # '<', 'send', ID, LEN, 'B0 B1 ..'
-    try:
-        if words[0] != b"<" or words[1] != b"send" or len(words[2]) > 3:
-            raise ValueError(part)
-        fid = int(words[2], 16)
-        data = bytes.fromhex(words[4].decode()) if len(words) > 4 else b""
-        if len(data) != int(words[3]) or fid > 0x7FF:
-            raise ValueError(part)
-    except (ValueError, IndexError, UnicodeDecodeError):
+    """A node's stream up to (not including) one ``>``, read as the hub reads a client's
+    (:func:`hil.socketcand.scan`, :func:`hil.socketcand.parse_send`): the frame of the send
+    element it ends with, or None.  Every fault in it is counted (``malformed``) and logged; so
+    is an element other than a send of a standard id.  An element in the firmware's own form
+    (:func:`hil.socketcand.send_element`) teaches the peer its head for the short way."""
+    items, _ = sc.scan(part + b">", len(part) + 1)
+    frame = None
+    for item in items:
+        if isinstance(item, sc.Malformed):
+            reason = item.reason
+        else:
+            words = item.split()
+            if words[:1] != [b"send"]:
+                reason = "not a send element"
+            else:
+                try:
+                    fid, extended, data = sc.parse_send(words)
+                except sc.ElementError as exc:
+                    reason = str(exc)
+                else:
+                    if not extended:
+                        frame = (fid, data)
+                        continue
+                    reason = "extended id"
         peer.malformed += 1
-        log.warning("bus: node at %s sent %r: dropped", peer.addr, part[:80] + b">")
-        return None
-    n = len(data)
-    head = b"< send %03X %d" % (fid, n)
-    if part[:12] == head and len(_SEND_HEADS) < 0x800 * 9:
-        _SEND_HEADS[head] = (fid, 13 + 3 * n, b" " * (n + 1), n)
-    return fid, data
+        log.warning("bus: node at %s sent %r (%s): dropped", peer.addr, part[:80] + b">",
+                    reason)
+    if frame is not None:
+        fid, data = frame
+        n = len(data)
+        head = b"< send %03X %d" % (fid, n)
+        if part[:12] == head and len(peer.heads) < _SEND_HEADS_MAX:
+            peer.heads[head] = (fid, 13 + 3 * n, b" " * (n + 1), n)
+    return frame
 
 
 class SimBus:
@@ -222,17 +226,17 @@ class SimBus:
             self._streams = False
 
     def _handshake(self, peer: _Peer, deadline: float) -> None:
-        peer.sock.sendall(b"< hi >")
-        words = peer.element(deadline)[1:-1].split()
+        peer.sock.sendall(sc.HELLO)
+        words = peer.element(deadline)
         if words != [b"open", self.bus.encode()]:
-            peer.sock.sendall(b"< error expected open " + self.bus.encode() + b" >")
+            peer.sock.sendall(sc.error_element(f"expected open {self.bus}"))
             raise ConnectionError(f"expected '< open {self.bus} >', got {b' '.join(words)!r}")
-        peer.sock.sendall(b"< ok >")
-        words = peer.element(deadline)[1:-1].split()
+        peer.sock.sendall(sc.OK)
+        words = peer.element(deadline)
         if words != [b"rawmode"]:
-            peer.sock.sendall(b"< error expected rawmode >")
+            peer.sock.sendall(sc.error_element("expected rawmode"))
             raise ConnectionError(f"expected '< rawmode >', got {b' '.join(words)!r}")
-        peer.sock.sendall(b"< ok >")
+        peer.sock.sendall(sc.OK)
 
     def accept_pending(self, timeout_s: float = 2.0) -> None:
         """Take a node that (re)connected since the last tick (a restarted firmware process)."""
@@ -271,15 +275,14 @@ class SimBus:
                 peer.stream(timeout_s)
             self._streams = True
             self._timeout_s = timeout_s
-        secs, usecs = divmod(t_us, 1_000_000)
-        stamp = b"%d.%06d" % (secs, usecs)
-        batch = b"".join(frame_lines(inputs, stamp))
+        stamp = sc.stamp(t_us)
+        batch = b"".join(sc.frame_elements(inputs, stamp))
         t_s = t_us / 1e6
         faults = self.faults
         sim_batch = b""
         if faults is not None:
-            sim_batch = b"".join(frame_lines([f for f in inputs if 0x700 <= f[0] < 0x7F0],
-                                             stamp))
+            sim_batch = b"".join(sc.frame_elements([f for f in inputs if 0x700 <= f[0] < 0x7F0],
+                                                   stamp))
         for peer in self.peers:
             if faults is not None and peer.node and faults.cut_off(t_s, peer.node):
                 peer.send(sim_batch)  # cut off: its local I/O only
@@ -315,7 +318,7 @@ class SimBus:
             if faults is not None and peer.node:
                 frames = faults.from_node(t_s, peer.node, frames)
             if frames:
-                lines = frame_lines(frames, stamp)
+                lines = sc.frame_elements(frames, stamp)
                 for other in peers:
                     if other is not peer:
                         other.relay.extend(lines)
@@ -364,7 +367,7 @@ class SimBus:
         done = False
         parts = buf.split(b">")
         peer.buf = parts.pop()
-        heads = _SEND_HEADS
+        heads = peer.heads
         append = frames.append
         for part in parts:
             head = heads.get(part[:12])

@@ -228,3 +228,4 @@ class _Node:
         self.malformed = 0
         self.node = 0
         self.addr = "test"
+        self.heads: dict[bytes, tuple[int, int, bytes, int]] = {}

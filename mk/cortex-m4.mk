@@ -4,7 +4,7 @@
 #       the core and the port (firmware/port/cortex-m4) with arm-none-eabi-gcc into
 #       build/cortex-m4/:  ringcore.elf (node core image: sizing, console under qemu),
 #       kernels.elf (kernel-vector test image), replay.elf (a recorded HIL run's frames through
-#       the node core: hil/replay.py), their .map/.lst, sizes.txt, symbols.txt, and
+#       the node core: hil/target/replay.py), their .map/.lst, sizes.txt, symbols.txt, and
 #       obj/**.su (-fstack-usage) and obj/**.ci (-fcallgraph-info=su).
 #       The build fails when the core or an image uses floating point, the heap, or any libc or
 #       libgcc symbol outside the allowed lists (firmware/port/cortex-m4/check_symbols.sh), and
@@ -141,4 +141,4 @@ bench: bench-target
 
 bench-target: $(STAMP) firmware-host target-if-present
 	@mkdir -p $(BUILD)/bench
-	RINGCLIMB_CORE=$(HOST_DIR)/libringcore.so $(PY) -m ringclimb.hil.bench_target --out $(BUILD)/bench
+	RINGCLIMB_CORE=$(HOST_DIR)/libringcore.so $(PY) -m ringclimb.hil.target.bench --out $(BUILD)/bench

@@ -47,8 +47,8 @@ OPTIONAL_REGISTRARS: tuple[str, ...] = (
     "ringclimb.host.node:register",
     "ringclimb.host.console:register",
     "ringclimb.host.seriallink:register",
-    "ringclimb.hil.sim:register",
-    "ringclimb.hil.soak:register",
+    "ringclimb.hil.sim.simulation:register",
+    "ringclimb.hil.sim.soak:register",
 )
 
 
@@ -115,8 +115,7 @@ def _with_link(func: Callable[[CanLink, argparse.Namespace], int]) -> Callable[
 
 # ---------------------------------------------------------------------- hub
 def register_hub(sub: Subparsers) -> None:
-    from ringclimb.hil import hub
-
+    from ringclimb.hil.bus import hub
     p = sub.add_parser("hub", help="run the virtual CAN hub (socketcand protocol)",
                        description=(hub.__doc__ or "").split("\n\n")[0])
     hub.add_arguments(p)

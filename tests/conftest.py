@@ -11,7 +11,7 @@ from pathlib import Path
 import can
 import pytest
 
-from ringclimb.hil.core import ROOT, Core
+from ringclimb.hil.bindings.core import ROOT, Core
 from ringclimb.hil.robot import DEFAULT_ROBOT, Robot
 from ringclimb.protocol.db import database
 from ringclimb.protocol.enums import ClampState
@@ -47,8 +47,7 @@ def require_target() -> None:
     """Skip (loudly) without the Cortex-M4 toolchain and qemu; under CI=true that is a failure."""
     import logging
 
-    from ringclimb.hil import target as tgt
-
+    from ringclimb.hil.target import kernels as tgt
     reason = tgt.toolchain_missing()
     if reason is None:
         return
@@ -61,8 +60,7 @@ def require_target() -> None:
 @pytest.fixture(scope="module")
 def build_dir() -> Path:
     """The target images, built once per module (requires the toolchain)."""
-    from ringclimb.hil import target as tgt
-
+    from ringclimb.hil.target import kernels as tgt
     require_target()
     return tgt.build()
 

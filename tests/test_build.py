@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 import subprocess
 
-from ringclimb.hil.core import ROOT, library_path
+from ringclimb.hil.bindings.core import ROOT, library_path
 
 CORE_DIRS = [ROOT / "firmware" / "src", ROOT / "firmware" / "gen"]
 ALLOWED_SYSTEM_HEADERS = {"stdint.h", "stdbool.h", "stddef.h"}

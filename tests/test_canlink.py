@@ -18,7 +18,7 @@ import can
 import pytest
 
 from ringclimb import cli
-from ringclimb.hil.hub import Hub, HubConfig
+from ringclimb.hil.bus.hub import Hub, HubConfig
 from ringclimb.host.canlink import CanLink, resolve_bus_config
 from ringclimb.host.link import CommandRefusedError, LinkTimeoutError, ParamError
 from ringclimb.host.monitor import Monitor, MonitorOptions

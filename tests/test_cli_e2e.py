@@ -18,7 +18,7 @@ from pathlib import Path
 import can
 import pytest
 
-from ringclimb.hil.core import ROOT
+from ringclimb.hil.bindings.core import ROOT
 from ringclimb.host.canlink import open_bus
 
 PY = sys.executable

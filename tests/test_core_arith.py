@@ -9,7 +9,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ringclimb.hil.core import Core
+from ringclimb.hil.bindings.core import Core
 
 Q30 = 1 << 30
 

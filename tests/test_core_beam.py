@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
-from ringclimb.hil.core import RC_ERR_ARG, RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
-from ringclimb.hil.core_beam import RC_ERR_BEAM, fit_beam, fit_beam_batch, fit_beam_null
+from ringclimb.hil.bindings.core import RC_ERR_ARG, RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
+from ringclimb.hil.bindings.core_beam import RC_ERR_BEAM, fit_beam, fit_beam_batch, fit_beam_null
 from ringclimb.hil.reference.beam import (
     BeamConfig,
     BeamFit,

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ringclimb.hil.core import RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
+from ringclimb.hil.bindings.core import RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
 from ringclimb.hil.reference.circle import circle_from_readings
 from ringclimb.hil.reference.readings import beam_axis_readings_um
 from ringclimb.hil.robot import UM, Robot

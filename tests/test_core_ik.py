@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ringclimb.hil.core import (
+from ringclimb.hil.bindings.core import (
     RC_ERR_JOINT_A,
     RC_ERR_JOINT_B,
     RC_ERR_LEG_LONG,

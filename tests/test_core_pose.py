@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ringclimb.hil.core import RC_ERR_RANGE, RC_OK, Core, to_q30
+from ringclimb.hil.bindings.core import RC_ERR_RANGE, RC_OK, Core, to_q30
 from ringclimb.hil.reference.pose import pose_step
 from ringclimb.hil.reference.rotation import euler_zyx_deg, random_rotations
 

@@ -1,4 +1,4 @@
-"""Faults injected into a climb in the loop (hil/faults.py, docs/faults.md).
+"""Faults injected into a climb in the loop (hil/sim/faults.py, docs/faults.md).
 
 Each case climbs a straight tube 250 mm with one fault, the host's recovery policy on (after a
 fault, once the injected fault is over: `resume`, then climb what is left).  For every fault:
@@ -13,9 +13,9 @@ from pathlib import Path
 
 import pytest
 
-from ringclimb.hil.faults import FAULT_KINDS, Fault
-from ringclimb.hil.scenario import load_scenario
-from ringclimb.hil.sim import Simulation
+from ringclimb.hil.sim.faults import FAULT_KINDS, Fault
+from ringclimb.hil.sim.scenario import load_scenario
+from ringclimb.hil.sim.simulation import Simulation
 
 CLIMB_MM = 250.0
 
@@ -88,7 +88,7 @@ def test_fault_is_detected_handled_safely_and_recovered(
 def test_a_short_soak_is_safe(ringfw: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A handful of randomised runs (`ringclimb soak`; `make bench` runs 200): structures,
     noise, one to three random faults each."""
-    from ringclimb.hil.soak import soak
+    from ringclimb.hil.sim.soak import soak
 
     monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
     totals, rows = soak(6, seed=11, progress=False)
@@ -105,7 +105,7 @@ def test_a_leg_that_stalls_while_a_ring_moves_stops_the_legs_before_contact(
     trunk (−3.2 mm); the following-error check stops the legs within a few ticks."""
     import random
 
-    from ringclimb.hil.soak import random_scenario
+    from ringclimb.hil.sim.soak import random_scenario
 
     monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
     rng = random.Random(1)
@@ -127,7 +127,7 @@ def test_a_corrupted_ack_is_rejected_by_the_host_not_a_crash(
     number the DBC does not have.  The host E2E-checks safety frames before decoding them."""
     import random
 
-    from ringclimb.hil.soak import classify, random_scenario
+    from ringclimb.hil.sim.soak import classify, random_scenario
 
     monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
     rng = random.Random(1)

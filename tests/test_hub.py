@@ -17,7 +17,7 @@ from pathlib import Path
 import can
 import pytest
 
-from ringclimb.hil.hub import Hub, HubConfig, arbitration_key, frame_bits, frame_time_s
+from ringclimb.hil.bus.hub import Hub, HubConfig, arbitration_key, frame_bits, frame_time_s
 from ringclimb.protocol import database
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -484,7 +484,7 @@ def test_bitrate_backpressure_loses_nothing() -> None:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
-@pytest.mark.parametrize("entry", [["-m", "ringclimb.hil.hub"], ["-m", "ringclimb", "hub"]])
+@pytest.mark.parametrize("entry", [["-m", "ringclimb.hil.bus.hub"], ["-m", "ringclimb", "hub"]])
 def test_cli_hub_clean_shutdown(tmp_path: Path, sig: int, entry: list[str]) -> None:
     log = tmp_path / "hub.log"
     proc = subprocess.Popen([sys.executable, *entry, "--port", "0", "--log", str(log)],
@@ -513,10 +513,10 @@ def test_cli_hub_clean_shutdown(tmp_path: Path, sig: int, entry: list[str]) -> N
 
 def test_cli_hub_rejects_bad_bitrate_and_busy_port() -> None:
     env = _env()
-    r = subprocess.run([sys.executable, "-m", "ringclimb.hil.hub", "--port", "0", "--bitrate", "5"],
-                       capture_output=True, text=True, env=env, timeout=20)
+    r = subprocess.run([sys.executable, "-m", "ringclimb.hil.bus.hub", "--port", "0",
+                        "--bitrate", "5"], capture_output=True, text=True, env=env, timeout=20)
     assert r.returncode == 2
     with Hub(HubConfig(port=0)) as h:
-        r = subprocess.run([sys.executable, "-m", "ringclimb.hil.hub", "--port", str(h.port)],
+        r = subprocess.run([sys.executable, "-m", "ringclimb.hil.bus.hub", "--port", str(h.port)],
                            capture_output=True, text=True, env=env, timeout=20)
         assert r.returncode == 3 and "cannot listen" in r.stderr

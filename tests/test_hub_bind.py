@@ -2,7 +2,7 @@
 
 The address is read back from the kernel (/proc/net/tcp of the hub process's own listening
 socket), not from what the hub prints, for both entry points (`ringclimb hub` and
-`python -m ringclimb.hil.hub`)."""
+`python -m ringclimb.hil.bus.hub`)."""
 
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ def _ringclimb() -> list[str]:
 
 
 ENTRIES = {"ringclimb hub": [*_ringclimb(), "hub"],
-           "python -m ringclimb.hil.hub": [sys.executable, "-m", "ringclimb.hil.hub"]}
+           "python -m ringclimb.hil.bus.hub": [sys.executable, "-m", "ringclimb.hil.bus.hub"]}
 
 
 def _env() -> dict[str, str]:

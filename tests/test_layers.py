@@ -1,7 +1,7 @@
-"""The package's parts import in one direction: ringclimb.protocol ← ringclimb.host ←
-ringclimb.hil ← ringclimb.cli.  The host library never imports the simulator (nor numpy or
-matplotlib); every import names its module absolutely, from ringclimb; no part takes another
-part's private names.  Imports are read with ``ast`` (also those inside functions), so a
+"""The package's parts import in one direction: ringclimb.protocol ← ringclimb.host ← ringclimb.hil
+← ringclimb.cli, and so do the rooms of ringclimb.hil.  The host library never imports the simulator
+(nor numpy or matplotlib); every import names its module absolutely, from ringclimb; no part takes
+another part's private names.  Imports are read with ``ast`` (also those inside functions), so a
 deferred import counts as much as one at the top."""
 
 from __future__ import annotations
@@ -20,6 +20,9 @@ FOLDERS = {"ringclimb.protocol": "protocol", "ringclimb.host": "host", "ringclim
 #: the top-level modules of the ringclimb folder and the part each belongs to
 TOP_MODULES = {"__init__": "ringclimb", "__main__": "ringclimb.cli", "cli": "ringclimb.cli"}
 OLD_NAMES = ("host", "hil", "protocol")
+#: the rooms of ringclimb.hil, lowest first (hil/__init__.py lists them): a room may import
+#: itself and the rooms before it
+ROOMS = ("robot", "reference", "bindings", "plant", "bus", "sim", "target", "bench")
 
 
 @dataclass(frozen=True)
@@ -86,6 +89,27 @@ def test_the_parts_import_in_one_direction() -> None:
             continue
         if order[dst] > order[src]:
             bad.append(f"{imp.module}:{imp.line} imports {imp.target} ({src} must not use {dst})")
+    assert not bad, "\n".join(bad)
+
+
+def room_of(name: str) -> str | None:
+    parts = name.split(".")
+    return parts[2] if len(parts) > 2 and parts[:2] == ["ringclimb", "hil"] else None
+
+
+def test_the_rooms_of_the_harness_import_in_one_direction() -> None:
+    modules = module_files()
+    rooms = {room_of(m) for m in modules} - {None}
+    assert rooms == set(ROOMS), "a room is missing from ROOMS (and from hil/__init__.py)"
+    order = {room: k for k, room in enumerate(ROOMS)}
+    bad = []
+    for imp in _all_imports():
+        src, dst = room_of(imp.module), room_of(imp.target)
+        if src is None or dst is None:
+            continue
+        if order[dst] > order[src]:
+            bad.append(f"{imp.module}:{imp.line} imports {imp.target} (room {src} must not use "
+                       f"{dst})")
     assert not bad, "\n".join(bad)
 
 

@@ -14,7 +14,7 @@ import can
 import cantools
 import pytest
 
-from ringclimb.hil.hub import Hub, HubConfig
+from ringclimb.hil.bus.hub import Hub, HubConfig
 from ringclimb.host.canlink import CanLink
 from ringclimb.host.link import CommandRefusedError, Link, ParamError
 from ringclimb.host.seriallink import SerialLink

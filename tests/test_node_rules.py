@@ -22,7 +22,7 @@ from typing import Any
 import can
 import pytest
 
-from ringclimb.hil.hub import Hub, HubConfig
+from ringclimb.hil.bus.hub import Hub, HubConfig
 from ringclimb.protocol.db import database, e2e_table
 from ringclimb.protocol.e2e import protect
 from ringclimb.protocol.enums import AckResult, NodeState

@@ -10,8 +10,8 @@ import struct
 
 import pytest
 
-from ringclimb.hil.core import Core
-from ringclimb.hil.core_nv import (
+from ringclimb.hil.bindings.core import Core
+from ringclimb.hil.bindings.core_nv import (
     BANK_BAD,
     BANK_BLANK,
     BANK_VALID,

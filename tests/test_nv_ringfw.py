@@ -14,7 +14,7 @@ from pathlib import Path
 import can
 import pytest
 
-from ringclimb.hil.hub import Hub, HubConfig
+from ringclimb.hil.bus.hub import Hub, HubConfig
 from ringclimb.host.canlink import CanLink
 from ringclimb.host.link import CommandRefusedError
 from ringclimb.host.params import NV_FILE_BANK_SIZE, NV_FILE_SIZE, nv_read_store, nv_record_len

@@ -1,4 +1,4 @@
-"""The oracle process (hil.oracle_worker): the same figures and failures as checking in the
+"""The oracle process (hil.sim.oracle_worker): the same figures and failures as checking in the
 runner's process, and what the decoder raises reaches the runner."""
 
 from __future__ import annotations
@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ringclimb.hil.oracle_worker import OracleWorker
 from ringclimb.hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.sim.oracle_worker import OracleWorker
 from ringclimb.protocol.db import database
 from ringclimb.protocol.enums import FitMethod, FitStatus
 

@@ -76,11 +76,11 @@ def test_python_m_ringclimb_is_the_command_line() -> None:
 
 def test_the_parts_import_from_the_installed_package() -> None:
     import ringclimb
-    import ringclimb.hil.scenario
+    import ringclimb.hil.sim.scenario
     import ringclimb.host.link
     import ringclimb.protocol.db
 
     assert ringclimb.__version__ == version("ringclimb")
     assert Path(ringclimb.host.link.__file__).parent == ROOT / "host"
     assert ringclimb.protocol.db.DBC_PATH.is_file()
-    assert ringclimb.hil.scenario.list_scenarios()
+    assert ringclimb.hil.sim.scenario.list_scenarios()

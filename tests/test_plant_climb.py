@@ -15,7 +15,7 @@ from ringclimb.hil.plant.sensors import SensorConfig
 from ringclimb.hil.reference.circle import circle_from_readings
 from ringclimb.hil.reference.ik import contour_check, ik
 from ringclimb.hil.reference.pose import pose_step
-from ringclimb.hil.scenario import list_scenarios, load_scenario
+from ringclimb.hil.sim.scenario import list_scenarios, load_scenario
 
 
 def _inverse(p: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -24,7 +24,7 @@ from ringclimb.hil.reference.bench import valid_workspace_poses
 from ringclimb.hil.reference.ik import ik
 from ringclimb.hil.reference.rotation import axis_angle_deg, euler_zyx_deg, random_small_rotations
 from ringclimb.hil.robot import DEFAULT_ROBOT
-from ringclimb.hil.scenario import load_scenario
+from ringclimb.hil.sim.scenario import load_scenario
 
 GEOM_TOL_M = 1e-12
 POSE_TOL_M = 1e-9
@@ -215,7 +215,7 @@ def test_the_compiled_frames_are_the_python_packers_frames(scenario: str,
                                                            nat: native.Native) -> None:
     """PlantBus on the compiled path (step and frames in C) against the same plant stepped by
     step_us and packed from its outputs in Python: the same bytes on the bus at every tick."""
-    from ringclimb.hil.plant_bus import PlantBus
+    from ringclimb.hil.sim.plant_bus import PlantBus
 
     sc = load_scenario(scenario)
     buses = [PlantBus(Plant(sc.structure, sc.plant_config(), seed=9)) for _ in range(2)]
@@ -255,8 +255,8 @@ def test_the_compiled_input_latch_judges_and_decodes_as_the_runner(nat: native.N
     runner's Python path (FastE2EReceiver, the codec, PlantBus.apply): the same frames accepted
     and rejected, the same commands latched, over valid sequences, repeats, gaps, bit flips,
     wrong lengths and garbage."""
-    from ringclimb.hil.plant_bus import PlantBus
-    from ringclimb.hil.simcodec import Codec, FastE2EReceiver
+    from ringclimb.hil.sim.plant_bus import PlantBus
+    from ringclimb.hil.sim.simcodec import Codec, FastE2EReceiver
     from ringclimb.protocol.db import database
     from ringclimb.protocol.e2e import E2ESender, Verdict
 

@@ -14,7 +14,7 @@ from ringclimb.hil.plant.structures import PalmTrunk
 from ringclimb.hil.reference.ik import contour_check
 from ringclimb.hil.reference.rotation import rot_y, rot_z
 from ringclimb.hil.robot import DEFAULT_ROBOT
-from ringclimb.hil.scenario import (
+from ringclimb.hil.sim.scenario import (
     MIN_CURVATURE_RADIUS_M,
     SCENARIO_DIR,
     Scenario,

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from ringclimb.hil.core import ROOT
-from ringclimb.hil.scenario import list_scenarios
+from ringclimb.hil.bindings.core import ROOT
+from ringclimb.hil.sim.scenario import list_scenarios
 
 
 def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int, *extra: str) -> dict:
@@ -85,8 +85,8 @@ def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
 def _run(ringfw: Path, monkeypatch: pytest.MonkeyPatch, *commands: tuple) -> dict:
     import dataclasses
 
-    from ringclimb.hil.scenario import Command, load_scenario
-    from ringclimb.hil.sim import Simulation
+    from ringclimb.hil.sim.scenario import Command, load_scenario
+    from ringclimb.hil.sim.simulation import Simulation
 
     monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
     sc = load_scenario("straight_tube")
@@ -97,8 +97,7 @@ def _run(ringfw: Path, monkeypatch: pytest.MonkeyPatch, *commands: tuple) -> dic
 
 
 def test_placement_uses_only_the_allowed_cpus(monkeypatch: pytest.MonkeyPatch) -> None:
-    from ringclimb.hil import sim
-
+    from ringclimb.hil.sim import simulation as sim
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {3, 5, 6}, raising=False)
     assert sim.placement() == ({3}, {5, 6})
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {4}, raising=False)
@@ -111,20 +110,20 @@ def test_a_pinned_run_leaves_the_callers_affinity_as_it_was(
 ) -> None:
     before = os.sched_getaffinity(0)
     seen: list[set[int]] = []
-    import ringclimb.hil.sim
+    import ringclimb.hil.sim.simulation
 
-    run = ringclimb.hil.sim.Simulation._run
+    run = ringclimb.hil.sim.simulation.Simulation._run
 
-    def spy(self: ringclimb.hil.sim.Simulation, *args: object) -> object:
+    def spy(self: ringclimb.hil.sim.simulation.Simulation, *args: object) -> object:
         seen.append(os.sched_getaffinity(0))
         seen.extend(os.sched_getaffinity(p.pid) for p in self._procs.values())
         return run(self, *args)
 
-    monkeypatch.setattr(ringclimb.hil.sim.Simulation, "_run", spy)
+    monkeypatch.setattr(ringclimb.hil.sim.simulation.Simulation, "_run", spy)
     r = _run(ringfw, monkeypatch, (0.5, "climb", 10.0))
     assert r["reached_height_mm"] >= 5.0
     assert os.sched_getaffinity(0) == before
-    place = ringclimb.hil.sim.placement()
+    place = ringclimb.hil.sim.simulation.placement()
     if place is None:
         assert seen == [before] * 3
     else:
@@ -171,8 +170,8 @@ def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
 
 def recheck_oracles(trace: Path, scenario: str):
     """The oracles over a trace's Centring/IkPose/IkLegs frames, in this process."""
-    from ringclimb.hil.oracle_worker import OracleWorker
-    from ringclimb.hil.scenario import load_scenario
+    from ringclimb.hil.sim.oracle_worker import OracleWorker
+    from ringclimb.hil.sim.scenario import load_scenario
     from ringclimb.host.telemetry import split_name
     from ringclimb.protocol.db import database
 

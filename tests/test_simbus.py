@@ -1,4 +1,4 @@
-"""The lock-step run's own bus (hil.runner.SimBus) against two scripted socketcand nodes: the
+"""The lock-step run's own bus (hil.sim.runner.SimBus) against two scripted socketcand nodes: the
 handshake, the node-visible frame order per tick (the other node's tick k-1 frames, then the
 tick k inputs, SimTick(k) last), malformed elements counted, a silent node named."""
 
@@ -11,8 +11,8 @@ import threading
 
 import pytest
 
-from ringclimb.hil import runner
-from ringclimb.hil.runner import SIM_TICK, TRACE_TICKS, LockStep, SimBus
+from ringclimb.hil.sim import runner
+from ringclimb.hil.sim.runner import SIM_TICK, TRACE_TICKS, LockStep, SimBus
 
 STEP_DONE_ID = {1: 0x7E1, 2: 0x7E2}
 HEARTBEAT_ID = {1: 0x081, 2: 0x082}

@@ -1,4 +1,4 @@
-"""The lock-step runner's compiled codecs (hil.simcodec) against cantools and protocol.e2e: the
+"""The lock-step runner's compiled codecs (hil.sim.simcodec) against cantools and protocol.e2e: the
 same signal values, payloads, range errors, E2E verdicts and telemetry objects."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import random
 
 import pytest
 
-from ringclimb.hil.simcodec import Codec, FastE2EReceiver, FastTelemetryDecoder, crc8_autosar
+from ringclimb.hil.sim.simcodec import Codec, FastE2EReceiver, FastTelemetryDecoder, crc8_autosar
 from ringclimb.host.telemetry import TelemetryDecoder
 from ringclimb.protocol.db import database
 from ringclimb.protocol.e2e import CRC8_CHECK, E2EReceiver, E2ESender, Verdict

@@ -1,4 +1,4 @@
-"""The socketcand codec (hil.socketcand) that the hub and the lock-step runner's bus share: the
+"""The socketcand codec (hil.bus.socketcand) that the hub and the lock-step runner's bus share: the
 elements it writes, the send elements it reads and the faults it finds in a stream."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import random
 
 import pytest
 
-from ringclimb.hil import socketcand as sc
+from ringclimb.hil.bus import socketcand as sc
 
 
 def test_frame_elements_as_a_client_reads_them() -> None:

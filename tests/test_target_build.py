@@ -11,8 +11,8 @@ import logging
 import subprocess
 from pathlib import Path
 
-from ringclimb.hil import target as tgt
-from ringclimb.hil.core import ROOT
+from ringclimb.hil.bindings.core import ROOT
+from ringclimb.hil.target import kernels as tgt
 
 log = logging.getLogger(__name__)
 

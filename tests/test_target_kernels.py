@@ -15,8 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ringclimb.hil import target as tgt
-from ringclimb.hil.core import (
+from ringclimb.hil.bindings.core import (
     RC_ERR_DEGENERATE,
     RC_ERR_JOINT_A,
     RC_ERR_JOINT_B,
@@ -29,6 +28,7 @@ from ringclimb.hil.core import (
     Core,
 )
 from ringclimb.hil.robot import Robot, evenly_spaced_robot
+from ringclimb.hil.target import kernels as tgt
 
 log = logging.getLogger(__name__)
 

@@ -17,9 +17,9 @@ from pathlib import Path
 
 import pytest
 
-from ringclimb.hil import replay as rp
-from ringclimb.hil import target as tgt
-from ringclimb.hil.core import ROOT
+from ringclimb.hil.bindings.core import ROOT
+from ringclimb.hil.target import kernels as tgt
+from ringclimb.hil.target import replay as rp
 from ringclimb.protocol.db import database
 
 log = logging.getLogger(__name__)

@@ -13,7 +13,7 @@ library is built; otherwise it runs the Python reference (a log line says so).
 On a rough structure the cone evaluates the bark only on the rays that can be the nearest echo
 (rigorous bounds on the others, no trigonometry or a polynomial cosine); ``pg_cone_range_all``
 evaluates it on every ray, the definition the pruned reading equals bit for bit (the tests
-compare them; ``python -m ringclimb.hil.plant.bench`` times both).
+compare them; ``python -m ringclimb.hil.bench.plant`` times both).
 """
 
 # ruff: noqa: N803, N806

@@ -1,6 +1,6 @@
 """Declarative parameter fields: a dataclass field with its allowed range, unit and meaning.
 
-The scenario loader (:mod:`hil.scenario`) validates every table against these: the field's type
+The scenario loader (:mod:`hil.sim.scenario`) validates every table against these: the field's type
 (from its annotation), ``lo``/``hi`` bounds (inclusive unless ``lo_open``/``hi_open``), ``choices``
 for strings, and ``length`` for tuples. Keeping the ranges next to the fields means a new parameter
 is validated and documented in one place.

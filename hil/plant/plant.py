@@ -516,7 +516,7 @@ class Plant:
                     release_a: bool, release_b: bool, legs_enabled: bool) -> bytes | None:
         """One period of a plant in fast mode, as the lock-step runner drives it: the leg
         setpoints as the SimLegSet frames carry them (10 µm; the same float64 conversion as
-        :class:`hil.plant_bus.PlantBus`), the invariant check deferred (:meth:`step_us`), and
+        :class:`hil.sim.plant_bus.PlantBus`), the invariant check deferred (:meth:`step_us`), and
         the sim I/O frames of the new state returned packed (:func:`pg_plant_frames`: 36
         bytes), or None when a value does not fit its frame (then encode :meth:`outputs`,
         whose packer says which). The outputs and events are built only when asked for."""

@@ -1,6 +1,6 @@
 """Accuracy figures of the fixed-point core against the float64 references.
 
-``python -m ringclimb.hil.bench_accuracy [--poses N] [--out DIR]`` writes and prints
+``python -m ringclimb.hil.bench.accuracy [--poses N] [--out DIR]`` writes and prints
 ``accuracy.json``.
 """
 
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ringclimb.hil.core import Core, to_q30
+from ringclimb.hil.bindings.core import Core, to_q30
 from ringclimb.hil.reference.circle import circle_from_readings
 from ringclimb.hil.reference.ik import ik, random_workspace_poses
 from ringclimb.hil.reference.readings import beam_axis_readings_um

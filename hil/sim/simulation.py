@@ -1,7 +1,7 @@
 """``ringclimb sim``: a whole climb in the loop.
 
 The two firmware nodes (``ringfw --clock sim``, connected to the runner's own socketcand bus,
-:class:`hil.runner.SimBus`), the plant and the oracles run in lock-step;
+:class:`hil.sim.runner.SimBus`), the plant and the oracles run in lock-step;
 the host sends the commands over CAN; a progress bar while it runs; at the end a summary table,
 and in the output folder ``report.json``, ``report.md``, ``trace.log`` (candump format,
 simulated time) and plots.
@@ -24,16 +24,22 @@ from typing import Any
 
 import numpy as np
 
-from ringclimb.hil.faults import BumpedStructure, FaultInjector
-from ringclimb.hil.oracle_worker import OracleWorker
-from ringclimb.hil.oracles import Oracles
 from ringclimb.hil.plant import Plant
-from ringclimb.hil.plant_bus import PlantBus
 from ringclimb.hil.reference.ik import neutral_height_range
 from ringclimb.hil.robot import DEFAULT_ROBOT
-from ringclimb.hil.runner import LockStep, SimBus
-from ringclimb.hil.scenario import Command, Scenario, ScenarioError, list_scenarios, load_scenario
-from ringclimb.hil.simcodec import FastTelemetryDecoder
+from ringclimb.hil.sim.faults import BumpedStructure, FaultInjector
+from ringclimb.hil.sim.oracle_worker import OracleWorker
+from ringclimb.hil.sim.oracles import Oracles
+from ringclimb.hil.sim.plant_bus import PlantBus
+from ringclimb.hil.sim.runner import LockStep, SimBus
+from ringclimb.hil.sim.scenario import (
+    Command,
+    Scenario,
+    ScenarioError,
+    list_scenarios,
+    load_scenario,
+)
+from ringclimb.hil.sim.simcodec import FastTelemetryDecoder
 from ringclimb.host.params import PARAM_IDS
 from ringclimb.host.seriallink import SerialLink
 from ringclimb.host.telemetry import CommandAck, FaultReport, Heartbeat, ParamReply, split_name
@@ -43,7 +49,7 @@ from ringclimb.protocol.e2e import check_bytes as e2e_check_bytes
 from ringclimb.protocol.enums import NodeState
 
 log = logging.getLogger(__name__)
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 COMMANDS = {"climb": 1, "descend": 2, "stop": 3, "home": 4, "estop": 5, "resume": 6}
 COMMAND_RETRY_S = 0.3  # a CAN command not acknowledged within this is sent again
 COMMAND_TRIES = 5
@@ -97,7 +103,7 @@ def placement() -> tuple[set[int], set[int]] | None:
     The loop hands control back and forth between the runner and the nodes every tick; a
     wake-up on another CPU costs far more than the work it hands over, so the three share one
     CPU (the lowest this process may use), and the oracle process, which the loop never waits
-    for, takes the others (:meth:`hil.oracle_worker.OracleWorker.pin`). None when this
+    for, takes the others (:meth:`hil.sim.oracle_worker.OracleWorker.pin`). None when this
     process may use only one CPU (or the platform cannot pin)."""
     if not hasattr(os, "sched_getaffinity"):
         return None
@@ -152,7 +158,7 @@ class Simulation:
         self.progress = progress
         self.reached_mm = 0.0
         self.full_cycle_ascents_mm: list[float] = []
-        self.lockstep: LockStep | None = None  # the last run's (its timing: hil.bench_sim)
+        self.lockstep: LockStep | None = None  # the last run's (its timing: hil.bench.sim)
         self.injector: FaultInjector | None = None
         self.command_retries = 0
         #: the host's recovery policy: after a fault, once no injected fault is active any
@@ -166,7 +172,7 @@ class Simulation:
             raise FileNotFoundError(f"{fw} not found: run `make firmware` first")
         params = firmware_params(self.sc)
         t_wall0 = time.perf_counter()
-        # the oracle sets are checked in batches by a second process (hil.oracle_worker),
+        # the oracle sets are checked in batches by a second process (hil.sim.oracle_worker),
         # started before the bus and the nodes so that it holds none of their descriptors
         self._oracle_worker = OracleWorker(self.sc.robot, database())
         place = placement() if self.colocate else None

@@ -1,11 +1,11 @@
 """Bus figures: frames per second through the hub and one-way latency, python-can to python-can.
 
-``python -m ringclimb.hil.bench_bus [--out FILE]`` prints (and optionally writes) JSON::
+``python -m ringclimb.hil.bench.bus [--out FILE]`` prints (and optionally writes) JSON::
 
     {"hub_frames_per_s_python": ..., "latency_p50_ms": ..., "latency_p99_ms": ..., ...}
 
-Setup: the hub runs in its own process (``python -m ringclimb.hil.hub --port 0``), the sender and
-the receiver are two more processes, each with a stock python-can ``socketcand`` bus
+Setup: the hub runs in its own process (``python -m ringclimb.hil.bus.hub --port 0``), the sender
+and the receiver are two more processes, each with a stock python-can ``socketcand`` bus
 (``tcp_tune=True``), all on this machine.
 
 * Throughput: the sender sends frames (8 data bytes: a sequence number and a timestamp) as fast
@@ -183,9 +183,9 @@ def _receiver(port: int, cfg: BenchConfig, ready: Any, out: Queue[dict[str, Any]
 
 def _start_hub() -> tuple[subprocess.Popen[str], int]:
     env = dict(os.environ)
-    root = str(Path(__file__).resolve().parent.parent)
+    root = str(Path(__file__).resolve().parents[2])
     env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
-    proc = subprocess.Popen([sys.executable, "-m", "ringclimb.hil.hub", "--port", "0"],
+    proc = subprocess.Popen([sys.executable, "-m", "ringclimb.hil.bus.hub", "--port", "0"],
                             stdout=subprocess.PIPE, text=True, env=env)
     assert proc.stdout is not None
     ready, _, _ = select.select([proc.stdout], [], [], 10.0)
@@ -242,7 +242,7 @@ def firmware_figures(port: int, requests: int = 4000, window: int = 16) -> dict[
     """
     from ringclimb.protocol.db import database
 
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     fw = Path(os.environ.get("RINGCLIMB_FW", root / "build" / "host" / "ringfw"))
     db = database()
     req = db.get_message_by_name("ParamRequest")
@@ -294,7 +294,7 @@ def firmware_figures(port: int, requests: int = 4000, window: int = 16) -> dict[
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.bench_bus", description=__doc__,
+    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.bench.bus", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--duration", type=float, default=3.0, help="throughput phase, s")
     parser.add_argument("--samples", type=int, default=3000, help="latency samples")
@@ -304,7 +304,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
     figures = bus_figures(BenchConfig(args.duration, args.samples, args.rate), args.port)
-    from ringclimb.hil.hub import Hub, HubConfig
+    from ringclimb.hil.bus.hub import Hub, HubConfig
 
     with Hub(HubConfig(host="127.0.0.1", port=0)).start() as hub:
         figures |= firmware_figures(hub.port)

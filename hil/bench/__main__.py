@@ -13,12 +13,12 @@ log = logging.getLogger(__name__)
 
 # name -> module with a main(argv) that writes <out>/<name>.json and prints it
 BENCHES = {
-    "accuracy": "ringclimb.hil.bench_accuracy",
-    "bus": "ringclimb.hil.bench_bus",
-    "target": "ringclimb.hil.bench_target",
-    "climb": "ringclimb.hil.bench_climb",
-    "sim": "ringclimb.hil.bench_sim",
-    "soak": "ringclimb.hil.soak",
+    "accuracy": "ringclimb.hil.bench.accuracy",
+    "bus": "ringclimb.hil.bench.bus",
+    "target": "ringclimb.hil.target.bench",
+    "climb": "ringclimb.hil.bench.climb",
+    "sim": "ringclimb.hil.bench.sim",
+    "soak": "ringclimb.hil.sim.soak",
 }
 
 

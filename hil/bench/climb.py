@@ -2,7 +2,7 @@
 adaptive Δ (all with the default axis steering), and the paper's whole method (its centring and
 its pose update), each a full HIL run (both firmware nodes, plant, oracles).
 
-``python -m ringclimb.hil.bench_climb [--out DIR] [--height MM] [--scenarios NAME ...]`` writes and
+``python -m ringclimb.hil.bench.climb [--out DIR] [--height MM] [--scenarios NAME ...]`` writes and
 prints ``climb.json``: per scenario and variant ``ascent_mm_per_s``, ``intervals_per_m``,
 ``ascent_share_of_bound`` (full cycles only), ``max_centring_error_mm``, ``result`` (against the
 scenario's expectations), and the real-time factor of each run.  Every shipped structure runs at
@@ -24,8 +24,8 @@ import statistics
 import tempfile
 from pathlib import Path
 
-from ringclimb.hil.scenario import load_scenario
-from ringclimb.hil.sim import DEFAULT_SCENARIO, Simulation
+from ringclimb.hil.sim.scenario import load_scenario
+from ringclimb.hil.sim.simulation import DEFAULT_SCENARIO, Simulation
 
 log = logging.getLogger(__name__)
 

@@ -1,4 +1,4 @@
-"""Timing figures of the plant (``python -m ringclimb.hil.plant.bench`` prints JSON; not part of
+"""Timing figures of the plant (``python -m ringclimb.hil.bench.plant`` prints JSON; not part of
 ``make bench``). Each figure is the best of several repeats (µs per call), so a busy machine
 inflates it less."""
 
@@ -21,7 +21,7 @@ from ringclimb.hil.plant.structures import STRUCTURE_KINDS, ring_frame_on
 from ringclimb.hil.reference.ik import ik
 from ringclimb.hil.reference.rotation import euler_zyx_deg
 from ringclimb.hil.robot import DEFAULT_ROBOT
-from ringclimb.hil.scenario import load_scenario
+from ringclimb.hil.sim.scenario import load_scenario
 
 log = logging.getLogger(__name__)
 

@@ -32,8 +32,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
-from ringclimb.hil import socketcand as sc
-from ringclimb.hil.simcodec import Codec, FastE2EReceiver
+from ringclimb.hil.bus import socketcand as sc
+from ringclimb.hil.sim.simcodec import Codec, FastE2EReceiver
 from ringclimb.protocol.db import database
 from ringclimb.protocol.e2e import E2ESender, Verdict
 
@@ -134,10 +134,10 @@ class _Peer:
 
 def _parse_send(peer: _Peer, part: bytes) -> tuple[int, bytes] | None:
     """A node's stream up to (not including) one ``>``, read as the hub reads a client's
-    (:func:`hil.socketcand.scan`, :func:`hil.socketcand.parse_send`): the frame of the send
+    (:func:`hil.bus.socketcand.scan`, :func:`hil.bus.socketcand.parse_send`): the frame of the send
     element it ends with, or None.  Every fault in it is counted (``malformed``) and logged; so
     is an element other than a send of a standard id.  An element in the firmware's own form
-    (:func:`hil.socketcand.send_element`) teaches the peer its head for the short way."""
+    (:func:`hil.bus.socketcand.send_element`) teaches the peer its head for the short way."""
     items, _ = sc.scan(part + b">", len(part) + 1)
     frame = None
     for item in items:
@@ -189,7 +189,7 @@ class SimBus:
         self._ordered = False  # the nodes accepted by accept() put in the order of their numbers
         self._streams = False  # every peer's socket set up for the exchanges (_Peer.stream)
         self._timeout_s = 0.0  # the timeout the peers' sockets have
-        #: fault injection (:class:`hil.faults.FaultInjector`): bus faults on the frames
+        #: fault injection (:class:`hil.sim.faults.FaultInjector`): bus faults on the frames
         self.faults: Any = None
         #: wall time spent (s): writing batches, in the idle hook, waiting for the answers
         self.timing = {"send": 0.0, "idle": 0.0, "wait": 0.0}
@@ -447,7 +447,7 @@ class LockStep:
         #: written TRACE_TICKS at a time in the idle hook, the rest at close()
         self._trace_due: list[tuple[int, list[tuple[int, bytes]]]] = []
         self._timing = {"inputs": 0.0, "frames": 0.0, "plant": 0.0}
-        # a plant that checks and decodes its own inputs in C (hil.plant_bus.PlantBus on the
+        # a plant that checks and decodes its own inputs in C (hil.sim.plant_bus.PlantBus on the
         # compiled path): 1 accepted, 0 rejected, -1 not handled there
         take = getattr(plant, "take_raw", None)
         self._take: Callable[[int, bytes], int] | None = take if callable(take) else None

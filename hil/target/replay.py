@@ -1,12 +1,13 @@
 """Replay a recorded HIL run through the node core on the emulated Cortex-M4.
 
-``python -m ringclimb.hil.replay DIR`` (DIR holds the ``trace.log`` of ``ringclimb sim ... --out
-DIR``) derives each node's received frames from the trace, runs them through ``replay.elf``
-(``firmware/port/cortex-m4/replay_main.c``) under QEMU and compares every frame the node sends
-with the frames that node sent in the recorded host run: they must be identical, frame for frame
-and in order.  With ``--icount`` the image also counts the instructions of every tick.
+``python -m ringclimb.hil.target.replay DIR`` (DIR holds the ``trace.log`` of
+``ringclimb sim ... --out DIR``) derives each node's received frames from the trace, runs them
+through ``replay.elf`` (``firmware/port/cortex-m4/replay_main.c``) under QEMU and compares every
+frame the node sends with the frames that node sent in the recorded host run: they must be
+identical, frame for frame and in order.  With ``--icount`` the image also counts the
+instructions of every tick.
 
-The trace (``hil/runner.py``) is a candump log in simulated time; the frames of tick k share
+The trace (``hil/sim/runner.py``) is a candump log in simulated time; the frames of tick k share
 its time stamp and come in a canonical order: the host and plant inputs ending with SimTick(k)
 (id 0x7E0), then node 1's frames, then node 2's, each in the order sent.  A frame's sender is
 its DBC transmitter.  The hub relays every frame to every other participant in order and never
@@ -37,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ringclimb.hil import target as tgt
+from ringclimb.hil.target import kernels as tgt
 from ringclimb.protocol.db import NODES, database
 
 log = logging.getLogger(__name__)
@@ -187,7 +188,7 @@ def check_replayable(run_dir: Path) -> None:
     report = run_dir / "report.json"
     if not report.exists():
         return
-    from ringclimb.hil.scenario import ScenarioError, load_scenario
+    from ringclimb.hil.sim.scenario import ScenarioError, load_scenario
 
     name = json.loads(report.read_text()).get("scenario")
     try:

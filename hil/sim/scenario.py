@@ -20,9 +20,9 @@ required; every other table and key has a default):
   ``resume``), ``mm`` (distance, climb/descend only), ``at_s``, ``after`` (``"start"``: ``at_s``
   from the start of the run; ``"previous_done"``: ``at_s`` after the previous command completed),
   ``via = "can" | "console"``, ``node`` (0 = the command's usual target).
-* ``[[faults]]`` — faults to inject (:class:`hil.faults.Fault`: ``kind``, ``at_s``,
+* ``[[faults]]`` — faults to inject (:class:`hil.sim.faults.Fault`: ``kind``, ``at_s``,
   ``duration_s``, and per kind ``ring``, ``sensor``, ``leg``, ``node``, ``rate``,
-  ``magnitude_mm``); see :mod:`hil.faults` and ``docs/faults.md``.
+  ``magnitude_mm``); see :mod:`hil.sim.faults` and ``docs/faults.md``.
 * ``[expect]`` — what the run must achieve (:class:`Expectations`).
 
 Validation: unknown tables and keys (named, with the allowed ones listed), wrong types and values
@@ -52,7 +52,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ringclimb.hil.faults import Fault
 from ringclimb.hil.plant.actuators import ClampConfig, LegConfig
 from ringclimb.hil.plant.params import describe_range, param
 from ringclimb.hil.plant.plant import Plant, PlantConfig, StartPose
@@ -60,10 +59,11 @@ from ringclimb.hil.plant.sensors import SensorConfig
 from ringclimb.hil.plant.structures import STRUCTURE_KINDS, Structure, structure_fields
 from ringclimb.hil.reference.ik import neutral_height_range
 from ringclimb.hil.robot import UM, Robot
+from ringclimb.hil.sim.faults import Fault
 
 log = logging.getLogger(__name__)
 
-SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
+SCENARIO_DIR = Path(__file__).resolve().parents[1] / "scenarios"
 DEFAULT_SCENARIO = "palm_trunk"
 
 MIN_CURVATURE_RADIUS_M = 1.5

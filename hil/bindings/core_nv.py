@@ -7,7 +7,7 @@ from __future__ import annotations
 import ctypes as ct
 from dataclasses import dataclass
 
-from ringclimb.hil.core import Core
+from ringclimb.hil.bindings.core import Core
 
 RC_NV_BLANK = 1
 RC_NV_ERR_IO = -50

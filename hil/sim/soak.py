@@ -2,7 +2,7 @@
 
 ``ringclimb soak --runs N --seed S`` draws, per run: a shipped structure scenario, the sensor
 noise, a climb height and one to three faults of random kinds, times and parameters
-(:data:`hil.faults.FAULT_KINDS`).  Each run climbs with the host's recovery policy on (after a
+(:data:`hil.sim.faults.FAULT_KINDS`).  Each run climbs with the host's recovery policy on (after a
 fault, once the injected faults are over: `resume` and climb what is left) and returns home.  A
 run counts as
 
@@ -28,9 +28,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ringclimb.hil.faults import FAULT_KINDS, Fault
-from ringclimb.hil.scenario import Scenario, load_scenario
-from ringclimb.hil.sim import Simulation
+from ringclimb.hil.sim.faults import FAULT_KINDS, Fault
+from ringclimb.hil.sim.scenario import Scenario, load_scenario
+from ringclimb.hil.sim.simulation import Simulation
 
 log = logging.getLogger(__name__)
 
@@ -158,9 +158,9 @@ BENCH_RUNS = 200
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m ringclimb.hil.soak [--runs N] [--seed S] [--out DIR]`` (``make bench``:
+    """``python -m ringclimb.hil.sim.soak [--runs N] [--seed S] [--out DIR]`` (``make bench``:
     N = 200)."""
-    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.soak")
+    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.sim.soak")
     register(parser.add_subparsers(dest="cmd", required=True))
     ns = parser.parse_args(["soak", "--runs", str(BENCH_RUNS), "--quiet", *(argv or [])])
     return int(ns.func(ns))

@@ -1,6 +1,6 @@
 """The oracles of a lock-step run in a second process, fed in batches.
 
-The centring and IK oracles (:class:`hil.oracles.Oracles`) recompute every interval's result in
+The centring and IK oracles (:class:`hil.sim.oracles.Oracles`) recompute every interval's result in
 float64: the largest share of the runner's work per tick, and none of it is needed before the
 end of the run. :class:`OracleWorker` collects the raw oracle frames (``Centring*``,
 ``IkPose*``, ``IkLegs*``: id, payload, simulated time) and hands them over every ``batch``
@@ -22,9 +22,9 @@ import sys
 from multiprocessing.connection import Connection
 from typing import Any
 
-from ringclimb.hil.oracles import Oracles, OracleStats
 from ringclimb.hil.robot import Robot
-from ringclimb.hil.simcodec import FastTelemetryDecoder
+from ringclimb.hil.sim.oracles import Oracles, OracleStats
+from ringclimb.hil.sim.simcodec import FastTelemetryDecoder
 
 log = logging.getLogger(__name__)
 

@@ -1,6 +1,6 @@
 """Cortex-M4 figures of the firmware core: size, stack and instructions per kernel under QEMU.
 
-``python -m ringclimb.hil.bench_target --out build/bench [--scenario S --height H | --run DIR]``
+``python -m ringclimb.hil.target.bench --out build/bench [--scenario S --height H | --run DIR]``
 builds the target (``make firmware TARGET=cortex-m4``), records the climb to replay
 (``OUT/replay_sim``), writes ``build/bench/target.json`` and ``instructions_per_interval.png``
 and prints the JSON.
@@ -19,14 +19,14 @@ and prints the JSON.
 * ``interval_instructions_*``: one control interval (circle fit + pose update + IK with all
   checks) over a SYNTHETIC climb (straight tube, random centring offsets, reset to the start
   pose when the contour condition fails), the kernels alone.
-* ``instr_per_interval_median/max``: a REPLAYED HIL run (``hil/replay.py``): ``ringclimb sim``
-  records a climb (default: the palm trunk, 1 m), both nodes' received frames go through the
-  node core in ``replay.elf`` under QEMU (every frame they send must be identical to the host
-  run's), and the instructions of every tick are counted; an interval's figure is everything
-  node 1 did in the tick in which the gait started that interval (all its received frames,
-  among them the ultrasonic readings and their circle fit, and the control step: gait, pose
-  update, IK with its checks, the telemetry frames).  The plot ``instructions_per_interval.png``
-  shows the replayed intervals and every tick.
+* ``instr_per_interval_median/max``: a REPLAYED HIL run (``hil/target/replay.py``):
+  ``ringclimb sim`` records a climb (default: the palm trunk, 1 m), both nodes' received frames
+  go through the node core in ``replay.elf`` under QEMU (every frame they send must be identical
+  to the host run's), and the instructions of every tick are counted; an interval's figure is
+  everything node 1 did in the tick in which the gait started that interval (all its received
+  frames, among them the ultrasonic readings and their circle fit, and the control step: gait,
+  pose update, IK with its checks, the telemetry frames).  The plot
+  ``instructions_per_interval.png`` shows the replayed intervals and every tick.
 """
 
 from __future__ import annotations
@@ -42,10 +42,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ringclimb.hil import replay as rp
-from ringclimb.hil import target as tgt
-from ringclimb.hil.core import RC_OK, ROOT, Core
+from ringclimb.hil.bindings.core import RC_OK, ROOT, Core
 from ringclimb.hil.robot import DEFAULT_ROBOT
+from ringclimb.hil.target import kernels as tgt
+from ringclimb.hil.target import replay as rp
 
 log = logging.getLogger(__name__)
 

@@ -17,11 +17,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ringclimb.hil.faults import FaultInjector
 from ringclimb.hil.plant import Plant
 from ringclimb.hil.plant.native import InputLatch
 from ringclimb.hil.plant.plant import PlantOutputs
-from ringclimb.hil.simcodec import Codec
+from ringclimb.hil.sim.faults import FaultInjector
+from ringclimb.hil.sim.simcodec import Codec
 from ringclimb.protocol.db import database
 
 _CACHE_MAX = 4096  # encoded payloads kept per frame (a bound; the cache starts over when full)

@@ -1,16 +1,16 @@
 """Lock-step speed: the real-time factor of ``ringclimb sim`` and where each tick's wall time goes.
 
-``python -m ringclimb.hil.bench_sim [--out DIR] [--height MM] [--scenarios NAME ...] [--no-pin]``
+``python -m ringclimb.hil.bench.sim [--out DIR] [--height MM] [--scenarios NAME ...] [--no-pin]``
 runs each scenario (climbs capped at ``--height``, default: the whole scenario) exactly as
 ``ringclimb sim`` does, trace and all (``--no-pin``: as ``ringclimb sim --no-pin``), and
 writes/prints ``sim.json``::
 
     {"straight_tube": {"realtime_factor": ..., "us_per_tick": {"total": ..., "plant": ...}}}
 
-``us_per_tick`` is the lock-step loop's own accounting (:attr:`hil.runner.LockStep.timing`, wall
+``us_per_tick`` is the lock-step loop's own accounting (:attr:`hil.sim.runner.LockStep.timing`, wall
 time per control period): ``send`` (the batch to both nodes), ``idle`` (the invariants of the
-previous tick and, every :data:`hil.runner.TRACE_TICKS` ticks, the trace of those ticks, done
-while the nodes compute; the oracles run in their own process, :mod:`hil.oracle_worker`),
+previous tick and, every :data:`hil.sim.runner.TRACE_TICKS` ticks, the trace of those ticks, done
+while the nodes compute; the oracles run in their own process, :mod:`hil.sim.oracle_worker`),
 ``wait`` (until both nodes' step done
 frames are in: the nodes' step and the bus round trip beyond ``idle``), ``frames`` (node outputs:
 E2E check, decode, telemetry), ``plant`` (the physics step), ``inputs`` (encoding the plant's
@@ -29,8 +29,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from ringclimb.hil.scenario import load_scenario
-from ringclimb.hil.sim import DEFAULT_SCENARIO, Simulation
+from ringclimb.hil.sim.scenario import load_scenario
+from ringclimb.hil.sim.simulation import DEFAULT_SCENARIO, Simulation
 
 
 def sim_figures(name: str, height_mm: float | None, colocate: bool = True) -> dict[str, Any]:

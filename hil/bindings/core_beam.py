@@ -11,7 +11,7 @@ import ctypes as ct
 import numpy as np
 from numpy.typing import NDArray
 
-from ringclimb.hil.core import Core, FitOutT, FitResult, RobotT, _i32, _ptr
+from ringclimb.hil.bindings.core import Core, FitOutT, FitResult, RobotT, _i32, _ptr
 
 RC_ERR_BEAM = -5  # rc_centring.h
 DEFAULT_HALF_ANGLE_MDEG = 12_000  # brief §2

@@ -8,7 +8,7 @@ Every client connects, is greeted with ``< hi >``, opens a bus by name (``< open
 digits, empty for DLC 0), in the order it received them, and never back to the sender.
 python-can's stock ``socketcand`` interface (``can.Bus(interface="socketcand", host=...,
 port=..., channel=BUS, tcp_tune=True)``) and tools built on it connect unchanged.  The
-elements are read and written by :mod:`hil.socketcand`, as on the lock-step runner's bus.
+elements are read and written by :mod:`hil.bus.socketcand`, as on the lock-step runner's bus.
 
 Also understood: ``< echo >`` (answered ``< echo >``), ``< bcmmode >`` (stop receiving frames),
 and ``< send ... >`` before ``< rawmode >`` (sends without receiving, as socketcand's BCM mode).
@@ -39,8 +39,8 @@ Details worth knowing:
   ``(SECS.USECS) BUS ID#DATA`` (the format of ``candump -L``; readable by ``cantools decode``
   and python-can's ``can.LogReader``), flushed after every batch.
 
-Run ``ringclimb hub`` or ``python -m ringclimb.hil.hub``; in-process use :class:`Hub` (``start()``
-runs the loop in a thread, ``port`` is the bound port, ``stop()`` shuts down).
+Run ``ringclimb hub`` or ``python -m ringclimb.hil.bus.hub``; in-process use :class:`Hub`
+(``start()`` runs the loop in a thread, ``port`` is the bound port, ``stop()`` shuts down).
 """
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ from pathlib import Path
 from types import FrameType
 from typing import IO
 
-from ringclimb.hil import socketcand as sc
+from ringclimb.hil.bus import socketcand as sc
 
 log = logging.getLogger(__name__)
 
@@ -680,7 +680,7 @@ class Hub:
 
 # ---------------------------------------------------------------------- command line
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The hub's options (shared by ``ringclimb hub`` and ``python -m ringclimb.hil.hub``)."""
+    """The hub's options (shared by ``ringclimb hub`` and ``python -m ringclimb.hil.bus.hub``)."""
     parser.add_argument("--host", default=DEFAULT_HOST,
                         help="address to listen on (default %(default)s, loopback only)")
     parser.add_argument("--port", type=int, default=DEFAULT_PORT,
@@ -723,7 +723,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.hub",
+    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.bus.hub",
                                      description="Virtual CAN hub (socketcand protocol).")
     add_arguments(parser)
     return run(parser.parse_args(argv))

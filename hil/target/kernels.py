@@ -3,16 +3,16 @@
 The target images (``firmware/port/cortex-m4``, built by ``make firmware TARGET=cortex-m4`` into
 ``build/cortex-m4/``) run on ``qemu-system-arm -M mps2-an386`` with semihosting:
 
-* ``kernels.elf`` reads a file of *records* (one kernel and a batch of input vectors each), runs
-  the core's kernels and writes a file of result records (:func:`run_kernels`).  The same vectors
-  go through the host build (:func:`host_outputs`, via :class:`hil.core.Core`), and the two must
-  agree bit for bit.  A record may ask for instruction counts (``measure``): the image then times
-  each call with SysTick, which under ``-icount shift=0`` counts exactly one instruction per ns
-  (see ``firmware/port/cortex-m4/rc_cm4_clock.S``).
+* ``kernels.elf`` reads a file of *records* (one kernel and a batch of input vectors each), runs the
+  core's kernels and writes a file of result records (:func:`run_kernels`).  The same vectors go
+  through the host build (:func:`host_outputs`, via :class:`hil.bindings.core.Core`), and the two
+  must agree bit for bit.  A record may ask for instruction counts (``measure``): the image then
+  times each call with SysTick, which under ``-icount shift=0`` counts exactly one instruction per
+  ns (see ``firmware/port/cortex-m4/rc_cm4_clock.S``).
 * ``ringcore.elf`` is the node core image; its console runs on the emulator's stdin/stdout
   (:func:`run_console`).
 * ``replay.elf`` replays one node's received frames of a recorded HIL run through the node core
-  (:mod:`hil.replay`).
+  (:mod:`hil.target.replay`).
 
 The vector generators mirror the distributions of ``tests/test_core_*.py`` (random poses, readings
 and angles, plus the edges those tests sweep: limits, degenerate inputs, wrap-around, format
@@ -36,8 +36,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from ringclimb.hil.core import RC_OK, Core, to_q30
-from ringclimb.hil.core import ROOT as PROJECT_ROOT
+from ringclimb.hil.bindings.core import RC_OK, Core, to_q30
+from ringclimb.hil.bindings.core import ROOT as PROJECT_ROOT
 from ringclimb.hil.reference.circle import sensor_directions
 from ringclimb.hil.reference.ik import random_workspace_poses
 from ringclimb.hil.reference.rotation import euler_zyx_deg, random_rotations

@@ -1,7 +1,7 @@
 """The socketcand rawmode text protocol: the elements a server and its clients exchange.
 
-Both servers of the harness speak it through this module: the hub (:mod:`hil.hub`, for any
-number of clients) and the lock-step runner's own bus (:class:`hil.runner.SimBus`, for the two
+Both servers of the harness speak it through this module: the hub (:mod:`hil.bus.hub`, for any
+number of clients) and the lock-step runner's own bus (:class:`hil.sim.runner.SimBus`, for the two
 firmware nodes).  Every message is one element ``< ... >``; whitespace between elements is
 ignored.
 

@@ -47,8 +47,8 @@ def require_target() -> None:
     """Skip (loudly) without the Cortex-M4 toolchain and qemu; under CI=true that is a failure."""
     import logging
 
-    from ringclimb.hil.target import kernels as tgt
-    reason = tgt.toolchain_missing()
+    from ringclimb.hil.target import qemu
+    reason = qemu.toolchain_missing()
     if reason is None:
         return
     logging.getLogger(__name__).warning("%s", reason)
@@ -60,9 +60,9 @@ def require_target() -> None:
 @pytest.fixture(scope="module")
 def build_dir() -> Path:
     """The target images, built once per module (requires the toolchain)."""
-    from ringclimb.hil.target import kernels as tgt
+    from ringclimb.hil.target import qemu
     require_target()
-    return tgt.build()
+    return qemu.build()
 
 
 ClampInputs = Callable[[can.BusABC, dict[int, bool]], None]

@@ -84,3 +84,18 @@ def test_the_parts_import_from_the_installed_package() -> None:
     assert Path(ringclimb.host.link.__file__).parent == ROOT / "host"
     assert ringclimb.protocol.db.DBC_PATH.is_file()
     assert ringclimb.hil.sim.scenario.list_scenarios()
+
+
+def test_the_modules_named_by_string_exist() -> None:
+    """The command line's optional subcommands and the benchmarks are found by module name (a
+    missing module would drop its subcommands silently)."""
+    import importlib.util
+
+    from ringclimb import cli
+    from ringclimb.hil.bench.__main__ import BENCHES
+
+    for spec in cli.OPTIONAL_REGISTRARS:
+        module = spec.split(":")[0]
+        assert importlib.util.find_spec(module) is not None, spec
+    for name, module in BENCHES.items():
+        assert importlib.util.find_spec(module) is not None, (name, module)

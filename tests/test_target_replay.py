@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 from ringclimb.hil.bindings.core import ROOT
-from ringclimb.hil.target import kernels as tgt
+from ringclimb.hil.target import elf
 from ringclimb.hil.target import replay as rp
 from ringclimb.protocol.db import database
 
@@ -172,11 +172,11 @@ def test_painted_stack_within_the_static_bound(
     """The painted high-water mark of node 1 (the gait master: IK with the guard) is at most the
     call-graph bound of rc_node_rx plus the replay loop's frame, and near it: the replay went
     down the deepest chain."""
-    lib = tgt.asm_frames(build_dir / "replay.lst", ["__aeabi_uldivmod", "__aeabi_ldivmod",
+    lib = elf.asm_frames(build_dir / "replay.lst", ["__aeabi_uldivmod", "__aeabi_ldivmod",
                                                     "__udivmoddi4"])
-    bound, chain = tgt.callgraph_stack_bound(build_dir / "obj", "rc_node_rx", lib,
+    bound, chain = elf.callgraph_stack_bound(build_dir / "obj", "rc_node_rx", lib,
                                              ["rc_hal_can_send", "rc_hal_params_store"])
-    main = next(f.bytes for f in tgt.stack_frames(build_dir / "obj" / "firmware" / "port")
+    main = next(f.bytes for f in elf.stack_frames(build_dir / "obj" / "firmware" / "port")
                 if f.location.startswith("firmware/port/cortex-m4/replay_main.c")
                 and f.function == "main")
     used = replays[1].run.summary.stack_used
@@ -191,4 +191,4 @@ def test_node_stack_within_budget_over_a_replayed_climb(
     """The painted high-water mark of the node image after replaying a whole climb and homing."""
     for node, r in replays.items():
         log.info("node %d: stack high-water %d B", node, r.run.summary.stack_used)
-        assert 0 < r.run.summary.stack_used <= tgt.STACK_BUDGET_BYTES, node
+        assert 0 < r.run.summary.stack_used <= elf.STACK_BUDGET_BYTES, node

@@ -27,7 +27,8 @@ FILE_OUT = {"bus"}
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description="run the project's benchmarks")
+    ap = argparse.ArgumentParser(prog="python -m ringclimb.hil.bench",
+                                 description="run the project's benchmarks")
     ap.add_argument("--out", type=Path, default=Path("build/bench"))
     ap.add_argument("--only", nargs="*", choices=sorted(BENCHES), help="run just these")
     args = ap.parse_args(argv)

@@ -44,8 +44,41 @@ from numpy.typing import NDArray
 
 from ringclimb.hil.bindings.core import RC_OK, ROOT, Core
 from ringclimb.hil.robot import DEFAULT_ROBOT
-from ringclimb.hil.target import kernels as tgt
 from ringclimb.hil.target import replay as rp
+from ringclimb.hil.target.elf import (
+    FLASH_BUDGET_BYTES,
+    RAM_BUDGET_BYTES,
+    STACK_BUDGET_BYTES,
+    asm_frames,
+    callgraph_stack_bound,
+    image_size,
+    stack_frames,
+)
+from ringclimb.hil.target.kernels import (
+    INTERVAL_BUDGET_INSTRUCTIONS,
+    KernelRun,
+    Kind,
+    Request,
+    Response,
+    check_spin_counts,
+    compare,
+    host_outputs,
+    profile_functions,
+    robot_words,
+    run_kernels,
+)
+from ringclimb.hil.target.qemu import (
+    QEMU_MACHINE,
+    TargetError,
+    build,
+    clean_env,
+    console_stack_used,
+    gcc_version,
+    qemu_version,
+    run_console,
+    toolchain_missing,
+)
+from ringclimb.hil.target.vectors import ik_inputs, kernel_vectors, spin_inputs, synthetic_climb
 
 log = logging.getLogger(__name__)
 
@@ -67,27 +100,27 @@ def _stats(x: NDArray[np.int64]) -> dict[str, int]:
 
 def measure(core: Core, n_vectors: int, n_intervals: int, seed: int) -> dict[str, Any]:
     """Run every kernel item by item under -icount and collect the counts."""
-    vectors = tgt.kernel_vectors(DEFAULT_ROBOT, n_vectors, seed=seed)
-    climb = tgt.synthetic_climb(core, DEFAULT_ROBOT, n=n_intervals, seed=seed)
-    loops = tgt.spin_inputs()
-    requests = [tgt.Request(tgt.Kind.SPIN, loops, measure=True)]
-    requests += [tgt.Request(k, v, measure=True) for k, v in vectors.items()]
-    requests.append(tgt.Request(tgt.Kind.INTERVAL, climb.inputs, measure=True))
-    run = tgt.run_kernels(requests, robot=tgt.robot_words(core), icount=True)
+    vectors = kernel_vectors(DEFAULT_ROBOT, n_vectors, seed=seed)
+    climb = synthetic_climb(core, DEFAULT_ROBOT, n=n_intervals, seed=seed)
+    loops = spin_inputs()
+    requests = [Request(Kind.SPIN, loops, measure=True)]
+    requests += [Request(k, v, measure=True) for k, v in vectors.items()]
+    requests.append(Request(Kind.INTERVAL, climb.inputs, measure=True))
+    run = run_kernels(requests, robot=robot_words(core), icount=True)
     spin = run.responses[0]
     assert spin.counts is not None
-    overhead = tgt.check_spin_counts(loops, spin.counts)
+    overhead = check_spin_counts(loops, spin.counts)
     if run.summary.clock_errors:
-        raise tgt.TargetError(f"{run.summary.clock_errors} inconsistent time stamps")
+        raise TargetError(f"{run.summary.clock_errors} inconsistent time stamps")
     mismatches = []
-    by_kind: dict[tgt.Kind, tgt.Response] = {}
+    by_kind: dict[Kind, Response] = {}
     for req, res in zip(requests[1:-1], run.responses[1:-1], strict=True):
         by_kind[req.kind] = res
-        if (m := tgt.compare(req.kind, req.inputs, tgt.host_outputs(core, req.kind, req.inputs),
+        if (m := compare(req.kind, req.inputs, host_outputs(core, req.kind, req.inputs),
                              res.outputs)) is not None:
             mismatches.append(str(m))
     climb_res = run.responses[-1]
-    if (m := tgt.compare(tgt.Kind.INTERVAL, climb.inputs, climb.outputs,
+    if (m := compare(Kind.INTERVAL, climb.inputs, climb.outputs,
                          climb_res.outputs)) is not None:
         mismatches.append(str(m))
     return {
@@ -96,25 +129,25 @@ def measure(core: Core, n_vectors: int, n_intervals: int, seed: int) -> dict[str
     }
 
 
-def counts_of(res: tgt.Response, col: int = 0) -> NDArray[np.int64]:
+def counts_of(res: Response, col: int = 0) -> NDArray[np.int64]:
     assert res.counts is not None
     return res.counts[:, col]
 
 
 def instruction_figures(m: dict[str, Any]) -> dict[str, Any]:
     k = m["by_kind"]
-    ik = k[tgt.Kind.IK]
+    ik = k[Kind.IK]
     ik_codes = ik.outputs[:, 12]
     ik_full = counts_of(ik)[ik_codes == RC_OK]
     ik_early = counts_of(ik)[(ik_codes != RC_OK) & (ik_codes != -2)]
-    fit = k[tgt.Kind.FIT]
+    fit = k[Kind.FIT]
     fit_ok = counts_of(fit)[fit.outputs[:, 6] == RC_OK]
-    step = k[tgt.Kind.POSE_STEP]
+    step = k[Kind.POSE_STEP]
     step_ok = counts_of(step)[step.outputs[:, 12] == RC_OK]
-    climb_res: tgt.Response = m["climb_res"]
+    climb_res: Response = m["climb_res"]
     assert climb_res.counts is not None
     whole = climb_res.counts[:, 3]
-    rnd = k[tgt.Kind.INTERVAL]
+    rnd = k[Kind.INTERVAL]
     assert rnd.counts is not None
     return {
         "ik_instructions": _median(ik_full),
@@ -127,10 +160,10 @@ def instruction_figures(m: dict[str, Any]) -> dict[str, Any]:
         "fit_instructions_max": int(fit_ok.max()) if fit_ok.size else 0,
         "pose_update_instructions": _median(step_ok),
         "pose_update_instructions_max": int(step_ok.max()) if step_ok.size else 0,
-        "isqrt_instructions": _median(counts_of(k[tgt.Kind.ISQRT])),
-        "sincos_instructions": _median(counts_of(k[tgt.Kind.SINCOS])),
-        "euler_rotation_instructions": _median(counts_of(k[tgt.Kind.EULER])),
-        "guard_instructions": _median(counts_of(k[tgt.Kind.GUARD])),
+        "isqrt_instructions": _median(counts_of(k[Kind.ISQRT])),
+        "sincos_instructions": _median(counts_of(k[Kind.SINCOS])),
+        "euler_rotation_instructions": _median(counts_of(k[Kind.EULER])),
+        "guard_instructions": _median(counts_of(k[Kind.GUARD])),
         "interval_instructions_median": _median(whole),
         "interval_instructions_max": int(whole.max()),
         "interval_parts_median": {
@@ -151,19 +184,19 @@ def instruction_figures(m: dict[str, Any]) -> dict[str, Any]:
 
 def stack_figures(build_dir: Path, kernels_high_water: int,
                   replay: dict[int, rp.NodeReplay]) -> dict[str, Any]:
-    console = tgt.run_console(CONSOLE_SCRIPT, image=build_dir / "ringcore.elf")
+    console = run_console(CONSOLE_SCRIPT, image=build_dir / "ringcore.elf")
     if console.returncode != 0:
-        raise tgt.TargetError(console.describe())
-    node_used = tgt.console_stack_used(console) or 0
-    frames = tgt.stack_frames(build_dir / "obj" / "firmware" / "src")
-    lib = tgt.asm_frames(build_dir / "kernels.lst",
+        raise TargetError(console.describe())
+    node_used = console_stack_used(console) or 0
+    frames = stack_frames(build_dir / "obj" / "firmware" / "src")
+    lib = asm_frames(build_dir / "kernels.lst",
                          ["__aeabi_uldivmod", "__aeabi_ldivmod", "__udivmoddi4"])
     bounds = {}
     for entry in ("rc_ik", "rc_fit_circle3", "rc_pose_step"):
-        b, chain = tgt.callgraph_stack_bound(build_dir / "obj", entry, lib)
+        b, chain = callgraph_stack_bound(build_dir / "obj", entry, lib)
         bounds[entry] = {"bytes": b, "chain": chain}
     hal = ["rc_hal_can_send", "rc_hal_params_store"]
-    b, chain = tgt.callgraph_stack_bound(build_dir / "obj", "rc_node_rx", lib, hal)
+    b, chain = callgraph_stack_bound(build_dir / "obj", "rc_node_rx", lib, hal)
     bounds["rc_node_rx"] = {"bytes": b, "chain": chain}
     top = frames[0] if frames else None
     replayed = {f"replay_node{n}": r.run.summary.stack_used for n, r in replay.items()}
@@ -190,10 +223,10 @@ def stack_figures(build_dir: Path, kernels_high_water: int,
 
 def ik_profile(core: Core) -> dict[str, float]:
     """Where one full IK's instructions go (self instructions per function)."""
-    poses = tgt.ik_inputs(DEFAULT_ROBOT, np.random.default_rng(3), 400)
-    codes = tgt.host_outputs(core, tgt.Kind.IK, poses)[:, 12]
+    poses = ik_inputs(DEFAULT_ROBOT, np.random.default_rng(3), 400)
+    codes = host_outputs(core, Kind.IK, poses)[:, 12]
     sample = poses[codes == RC_OK][:4]
-    prof = tgt.profile_functions(tgt.Request(tgt.Kind.IK, sample), robot=tgt.robot_words(core))
+    prof = profile_functions(Request(Kind.IK, sample), robot=robot_words(core))
     harness = {"rc_run_ik", "rc_batch_ik", "main", "rc_sh_read", "rc_sh_write", "rc_cm4_stack_used",
                "rc_run_record", "rc_read_words", "rc_write_words"}
     return {k: round(v, 1) for k, v in prof.items() if k not in harness}
@@ -202,7 +235,7 @@ def ik_profile(core: Core) -> dict[str, float]:
 def replay_source(out: Path, scenario: str, height_mm: float) -> Path:
     """`ringclimb sim SCENARIO --height H --out OUT/replay_sim` (the host build); its folder."""
     run = out / "replay_sim"
-    env = tgt.clean_env()
+    env = clean_env()
     env.setdefault("RINGCLIMB_FW", str(ROOT / "build" / "host" / "ringfw"))
     cmd = [sys.executable, "-m", "ringclimb", "sim", scenario, "--height", str(height_mm),
            "--out", str(run)]
@@ -210,7 +243,7 @@ def replay_source(out: Path, scenario: str, height_mm: float) -> Path:
     proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800,
                           check=False)
     if proc.returncode not in (0, 1) or not (run / "trace.log").exists():
-        raise tgt.TargetError(f"ringclimb sim failed ({proc.returncode}): {proc.stderr[-2000:]}")
+        raise TargetError(f"ringclimb sim failed ({proc.returncode}): {proc.stderr[-2000:]}")
     return run
 
 
@@ -261,7 +294,7 @@ def plot(replay: dict[int, rp.NodeReplay], source: str, path: Path) -> None:
     x = np.arange(len(iv))
     whole = np.array([t.instr for t in iv])
     ctrl = np.array([t.instr_control for t in iv])
-    budget = tgt.INTERVAL_BUDGET_INSTRUCTIONS
+    budget = INTERVAL_BUDGET_INSTRUCTIONS
     fig, (ax, ax2) = plt.subplots(2, 1, figsize=(11, 7.5), height_ratios=[3, 2])
     ax.bar(x, ctrl, width=0.8, color="#c44e52", label="control step (gait, pose update, IK "
            "+ checks, telemetry)")
@@ -294,15 +327,15 @@ def bench(out: Path, n_vectors: int = 10_000, n_intervals: int = 240, seed: int 
           profile: bool = True, scenario: str = "palm_trunk", height_mm: float = 1000.0,
           run_dir: Path | None = None) -> dict[str, Any]:
     out.mkdir(parents=True, exist_ok=True)
-    build_dir = tgt.build()
+    build_dir = build()
     run_dir = run_dir or replay_source(out, scenario, height_mm)
     replay = rp.replay_trace(run_dir, icount=True, image=build_dir / "replay.elf")
     core = Core()
-    node = tgt.image_size(build_dir / "ringcore.elf")
-    kernels = tgt.image_size(build_dir / "kernels.elf")
-    replay_img = tgt.image_size(build_dir / "replay.elf")
+    node = image_size(build_dir / "ringcore.elf")
+    kernels = image_size(build_dir / "kernels.elf")
+    replay_img = image_size(build_dir / "replay.elf")
     m = measure(core, n_vectors, n_intervals, seed)
-    run: tgt.KernelRun = m["run"]
+    run: KernelRun = m["run"]
     result: dict[str, Any] = {
         "flash_bytes": node.flash,
         "ram_bytes": node.ram,
@@ -312,19 +345,19 @@ def bench(out: Path, n_vectors: int = 10_000, n_intervals: int = 240, seed: int 
     rep = replay_figures(run_dir, replay)
     result.update(rep)
     result["budgets"] = {
-        "flash_bytes": tgt.FLASH_BUDGET_BYTES, "ram_bytes": tgt.RAM_BUDGET_BYTES,
-        "stack_bytes": tgt.STACK_BUDGET_BYTES,
-        "interval_instructions_median": tgt.INTERVAL_BUDGET_INSTRUCTIONS,
-        "instr_per_interval_median": tgt.INTERVAL_BUDGET_INSTRUCTIONS,
+        "flash_bytes": FLASH_BUDGET_BYTES, "ram_bytes": RAM_BUDGET_BYTES,
+        "stack_bytes": STACK_BUDGET_BYTES,
+        "interval_instructions_median": INTERVAL_BUDGET_INSTRUCTIONS,
+        "instr_per_interval_median": INTERVAL_BUDGET_INSTRUCTIONS,
     }
     result["within_budget"] = {
-        "flash_bytes": node.flash <= tgt.FLASH_BUDGET_BYTES,
-        "ram_bytes": node.ram <= tgt.RAM_BUDGET_BYTES,
-        "stack_bytes": result["stack_bytes"] <= tgt.STACK_BUDGET_BYTES,
+        "flash_bytes": node.flash <= FLASH_BUDGET_BYTES,
+        "ram_bytes": node.ram <= RAM_BUDGET_BYTES,
+        "stack_bytes": result["stack_bytes"] <= STACK_BUDGET_BYTES,
         "interval_instructions_median":
-            result["interval_instructions_median"] <= tgt.INTERVAL_BUDGET_INSTRUCTIONS,
+            result["interval_instructions_median"] <= INTERVAL_BUDGET_INSTRUCTIONS,
         "instr_per_interval_median":
-            result["instr_per_interval_median"] <= tgt.INTERVAL_BUDGET_INSTRUCTIONS,
+            result["instr_per_interval_median"] <= INTERVAL_BUDGET_INSTRUCTIONS,
     }
     if profile:
         result["ik_profile_self_instructions"] = ik_profile(core)
@@ -346,8 +379,8 @@ def bench(out: Path, n_vectors: int = 10_000, n_intervals: int = 240, seed: int 
         "counts_include": "the call: argument set-up, branch and return",
         "skipped_it_instructions_count": True,
     }
-    result["toolchain"] = {"gcc": tgt.gcc_version(), "qemu": tgt.qemu_version(),
-                           "machine": tgt.QEMU_MACHINE, "flags": "-mcpu=cortex-m4 -mthumb "
+    result["toolchain"] = {"gcc": gcc_version(), "qemu": qemu_version(),
+                           "machine": QEMU_MACHINE, "flags": "-mcpu=cortex-m4 -mthumb "
                            "-mfloat-abi=soft -O2 -ffunction-sections -fdata-sections"}
     plot(replay, rep["replay_run"], out / "instructions_per_interval.png")
     (out / "target.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -366,7 +399,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="replay this `ringclimb sim --out` folder instead of recording one")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
-    missing = tgt.toolchain_missing()
+    missing = toolchain_missing()
     if missing:
         log.error("%s", missing)
         return 2

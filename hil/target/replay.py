@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ringclimb.hil.target import kernels as tgt
+from ringclimb.hil.target import qemu
 from ringclimb.protocol.db import NODES, database
 
 log = logging.getLogger(__name__)
@@ -253,7 +253,7 @@ class ReplayRun:
     node: int
     ticks: list[ReplayTick]
     summary: ReplaySummary
-    qemu: tgt.QemuResult
+    qemu: qemu.QemuResult
     measured: bool
 
 
@@ -297,7 +297,7 @@ def run_replay(node: int, ticks: Sequence[TraceTick], *, icount: bool = False,
     replay.elf under QEMU."""
     if node not in NODES:
         raise ValueError("node must be 1 or 2")
-    image = (image or tgt.BUILD_DIR / "replay.elf").resolve()
+    image = (image or qemu.BUILD_DIR / "replay.elf").resolve()
     inputs = node_inputs(ticks, node) if inputs is None else inputs
     stream = encode_stream(node, ticks, inputs, icount)
     if timeout_s is None:
@@ -305,7 +305,7 @@ def run_replay(node: int, ticks: Sequence[TraceTick], *, icount: bool = False,
     with tempfile.TemporaryDirectory(prefix="rc_replay_") as tmp:
         work = Path(tmp)
         (work / "in.bin").write_bytes(stream)
-        res = tgt.run_qemu(image, semihost_args=("replay.elf", "in.bin", "out.bin"),
+        res = qemu.run_qemu(image, semihost_args=("replay.elf", "in.bin", "out.bin"),
                            icount=icount, cwd=work, timeout_s=timeout_s)
         out = (work / "out.bin").read_bytes() if (work / "out.bin").exists() else b""
     if res.timed_out or res.returncode not in (0, *EXIT_CODES):
@@ -407,17 +407,17 @@ def profile_tick(node: int, ticks: Sequence[TraceTick], index: int,
     tick ticks[index]: QEMU's execution trace (one instruction per translation block) of the
     replay up to and including that tick, minus the trace up to the tick before.  Slow (a log
     line per instruction): meant for a tick early in a run."""
-    image = (image or tgt.BUILD_DIR / "replay.elf").resolve()
-    tools = tgt.Tools.find().require()
+    image = (image or qemu.BUILD_DIR / "replay.elf").resolve()
+    tools = qemu.Tools.find().require()
     inputs = node_inputs(ticks, node)
 
     def trace(n: int) -> dict[str, int]:
         with tempfile.TemporaryDirectory(prefix="rc_rprof_") as tmp:
             work = Path(tmp)
             (work / "in.bin").write_bytes(encode_stream(node, ticks[:n], inputs[:n], False))
-            cmd = tgt.qemu_command(image, ("replay.elf", "in.bin", "out.bin"), False, tools.qemu)
+            cmd = qemu.qemu_command(image, ("replay.elf", "in.bin", "out.bin"), False, tools.qemu)
             cmd += ["-singlestep", "-d", "exec,nochain", "-D", str(work / "exec.log")]
-            proc = subprocess.run(cmd, cwd=work, env=tgt.clean_env(), capture_output=True,
+            proc = subprocess.run(cmd, cwd=work, env=qemu.clean_env(), capture_output=True,
                                   timeout=1800, check=False)
             if proc.returncode != 0:
                 raise ReplayError(f"profile run failed: {proc.stderr[-2000:]!r}")
@@ -445,12 +445,12 @@ def main(argv: list[str] | None = None) -> int:
                     help="instead: instructions per function of the (first) --node in tick K")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
-    missing = tgt.toolchain_missing()
+    missing = qemu.toolchain_missing()
     if missing:
         log.error("%s", missing)
         return 2
     try:
-        tgt.build()
+        qemu.build()
         if args.profile_tick is not None:
             path = args.run / "trace.log" if args.run.is_dir() else args.run
             ticks = read_trace(path)
@@ -461,7 +461,7 @@ def main(argv: list[str] | None = None) -> int:
             print(json.dumps({"total": sum(prof.values()), "self_by_function": prof}, indent=2))
             return 0
         result = replay_trace(args.run, args.node or NODES, icount=args.icount)
-    except (ReplayError, tgt.TargetError) as exc:
+    except (ReplayError, qemu.TargetError) as exc:
         print(f"replay: {exc}", file=sys.stderr)
         return 2
     report: dict[str, object] = {}

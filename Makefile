@@ -1,4 +1,5 @@
-# ringclimb — top-level build.  `make test` is the one test command; `make bench` prints figures.
+# ringclimb — top-level build.  `make test` is the one test command (`make test-fast` its quick
+# tier); `make bench` prints figures.
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 
@@ -108,6 +109,15 @@ test: $(STAMP) firmware-host firmware-san
 	$(PY) -m ruff check $(PY_PATHS)
 	$(PY) -m ringclimb.protocol.generate --check
 	$(SAN_ENV) $(PY) -m pytest -q $(PYTEST_ARGS)
+
+# The fast tier: ruff, the generated-code check and the tests but the slow tiers (pyproject's
+# markers: climbs in the loop, the Cortex-M4 under QEMU, the wheel build, other tests of
+# seconds), in two workers; no target build, no fuzz pass.  About 50 s on 2 cores.
+FAST_MARKERS := not (climb or target or wheel or slow)
+test-fast: $(STAMP) firmware-host firmware-san
+	$(PY) -m ruff check $(PY_PATHS)
+	$(PY) -m ringclimb.protocol.generate --check
+	$(SAN_ENV) $(PY) -m pytest -q -n 2 -m "$(FAST_MARKERS)" $(PYTEST_ARGS)
 
 bench: $(STAMP) firmware-host
 	@mkdir -p $(BUILD)/bench

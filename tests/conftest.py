@@ -20,7 +20,15 @@ from ringclimb.protocol.enums import ClampState
 # build of the core.  It has done its work once the process runs; child processes (the cantools
 # and python-can tools, the sanitizer build of ringfw, which links its own runtime) must not
 # inherit it.
-os.environ.pop("LD_PRELOAD", None)
+_PRELOAD = os.environ.pop("LD_PRELOAD", None)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_setupnodes(config: pytest.Config, specs: list[object]) -> None:
+    """``pytest -n`` (``make test-fast``): the workers are test processes too and load the
+    sanitizer build, so they start with the preload (each then drops it for its children)."""
+    if _PRELOAD is not None:
+        os.environ["LD_PRELOAD"] = _PRELOAD
 
 
 @pytest.fixture(scope="session")

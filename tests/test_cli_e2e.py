@@ -21,6 +21,9 @@ import pytest
 from ringclimb.hil.bindings.core import ROOT
 from ringclimb.host.canlink import open_bus
 
+# the command line against a hub and both nodes, end to end: seconds per test
+pytestmark = pytest.mark.slow
+
 PY = sys.executable
 BUS = "vcan0"
 

@@ -53,6 +53,7 @@ def run_with(fault: Fault, ringfw: Path, monkeypatch: pytest.MonkeyPatch) -> dic
     return Simulation(sc, None, progress=False, auto_resume=True).run().report
 
 
+@pytest.mark.climb
 @pytest.mark.parametrize("kind", list(CASES))
 def test_fault_is_detected_handled_safely_and_recovered(
     kind: str, ringfw: Path, monkeypatch: pytest.MonkeyPatch
@@ -85,6 +86,7 @@ def test_fault_is_detected_handled_safely_and_recovered(
         assert r["returned_home_error_mm"] > 100.0  # the home command never went out
 
 
+@pytest.mark.climb
 def test_a_short_soak_is_safe(ringfw: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A handful of randomised runs (`ringclimb soak`; `make bench` runs 200): structures,
     noise, one to three random faults each."""
@@ -97,6 +99,7 @@ def test_a_short_soak_is_safe(ringfw: Path, monkeypatch: pytest.MonkeyPatch) -> 
     assert totals["unrecovered"] == 0, [r for r in rows if r["outcome"] == "unrecovered"]
 
 
+@pytest.mark.climb
 def test_a_leg_that_stalls_while_a_ring_moves_stops_the_legs_before_contact(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -120,6 +123,7 @@ def test_a_leg_that_stalls_while_a_ring_moves_stops_the_legs_before_contact(
     assert r["reached_height_mm"] >= sc.target_height_mm - 30.0
 
 
+@pytest.mark.climb
 def test_a_corrupted_ack_is_rejected_by_the_host_not_a_crash(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

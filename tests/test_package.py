@@ -11,6 +11,8 @@ import zipfile
 from importlib.metadata import version
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 #: the repository folder of each part of the package
 PARTS = {"ringclimb": "ringclimb", "ringclimb.host": "host", "ringclimb.hil": "hil",
@@ -39,6 +41,7 @@ def _source_modules() -> set[str]:
     return out
 
 
+@pytest.mark.wheel
 def test_the_wheel_holds_one_package_with_every_module_and_its_data(tmp_path: Path) -> None:
     src = tmp_path / "src"
     src.mkdir()

@@ -46,6 +46,7 @@ def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int, *extra: str)
     return report
 
 
+@pytest.mark.climb
 def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
     out = tmp_path / "sim"
     r = sim_cli(ringfw, out, "straight_tube", 200)
@@ -104,6 +105,7 @@ def test_placement_uses_only_the_allowed_cpus(monkeypatch: pytest.MonkeyPatch) -
     assert sim.placement() is None
 
 
+@pytest.mark.climb
 @pytest.mark.skipif(not hasattr(os, "sched_getaffinity"), reason="no CPU affinity here")
 def test_a_pinned_run_leaves_the_callers_affinity_as_it_was(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
@@ -130,6 +132,7 @@ def test_a_pinned_run_leaves_the_callers_affinity_as_it_was(
         assert seen == [place[0]] * 3  # the runner and both nodes, on one of the allowed CPUs
 
 
+@pytest.mark.climb
 def test_stop_mid_phase_finishes_the_interval_and_clamps(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -140,6 +143,7 @@ def test_stop_mid_phase_finishes_the_interval_and_clamps(
     assert r["intervals"] >= 2 and r["sim_time_s"] < 30
 
 
+@pytest.mark.climb
 def test_estop_mid_motion_freezes_legs_and_clamps(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -150,6 +154,7 @@ def test_estop_mid_motion_freezes_legs_and_clamps(
     assert r["sim_time_s"] < 10
 
 
+@pytest.mark.climb
 @pytest.mark.parametrize("scenario", list_scenarios())
 def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
     tmp_path: Path, ringfw: Path, scenario: str
@@ -190,6 +195,7 @@ def recheck_oracles(trace: Path, scenario: str):
     return worker.finish()
 
 
+@pytest.mark.climb
 def test_same_scenario_and_seed_give_a_byte_identical_trace(tmp_path: Path, ringfw: Path) -> None:
     """Also whether the processes are pinned to CPUs or left to the scheduler."""
     traces = []
@@ -200,6 +206,7 @@ def test_same_scenario_and_seed_give_a_byte_identical_trace(tmp_path: Path, ring
     assert traces[0] == traces[1]
 
 
+@pytest.mark.climb
 def test_resume_after_an_estop_mid_motion_finishes_the_interval_then_climbs_on(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -161,6 +161,7 @@ class _FailingPlant:
             raise RuntimeError("plant failed")
 
 
+@pytest.mark.slow
 def test_a_run_that_fails_leaves_the_trace_up_to_the_failing_tick(bus: SimBus,
                                                                    tmp_path) -> None:
     nodes = [FakeNode(bus.port, 1), FakeNode(bus.port, 2)]

@@ -11,8 +11,12 @@ import logging
 import subprocess
 from pathlib import Path
 
+import pytest
+
 from ringclimb.hil.bindings.core import ROOT
 from ringclimb.hil.target import elf, qemu
+
+pytestmark = pytest.mark.target  # the Cortex-M4 build under QEMU
 
 log = logging.getLogger(__name__)
 

@@ -42,6 +42,8 @@ from ringclimb.hil.target.kernels import (
 from ringclimb.hil.target.qemu import console_stack_used, run_console
 from ringclimb.hil.target.vectors import kernel_vectors, spin_inputs
 
+pytestmark = pytest.mark.target  # the Cortex-M4 build under QEMU
+
 log = logging.getLogger(__name__)
 
 N_VECTORS = 10_000

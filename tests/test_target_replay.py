@@ -22,6 +22,8 @@ from ringclimb.hil.target import elf
 from ringclimb.hil.target import replay as rp
 from ringclimb.protocol.db import database
 
+pytestmark = pytest.mark.target  # the Cortex-M4 build under QEMU
+
 log = logging.getLogger(__name__)
 
 CENTRING_N2 = 0x102

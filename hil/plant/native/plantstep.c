@@ -448,7 +448,7 @@ int pg_plant_step_10um(double *D, int64_t *I, int64_t dt_us, int has_setpoints, 
     return pg_plant_step(D, I, dt_us, has_setpoints ? sp : NULL, release_a, release_b, enabled);
 }
 
-/* The plant's sim I/O frames of the current state (hil.plant_bus.PlantBus.inputs without
+/* The plant's sim I/O frames of the current state (hil.sim.plant_bus.PlantBus.inputs without
  * fault injection), packed by the DBC's generated code, in the order SimLegPos123_N1,
  * SimLegPos456_N1, SimClampIn_N1, SimUltrasonic_N1, SimClampIn_N2, SimUltrasonic_N2: 36 bytes.
  * Returns the bytes written, or -1 when a value is outside its signal's range (the Python
@@ -550,7 +550,7 @@ int pg_plant_all_hold(double *D, int64_t *I, double lo, double hi, double deadba
     return ring_gap(D, I, 0) > 0.0 && ring_gap(D, I, 1) > 0.0;
 }
 
-/* ---- the plant's input latch (hil.plant_bus.PlantBus on the compiled path) -----------------
+/* ---- the plant's input latch (hil.sim.plant_bus.PlantBus on the compiled path) -------------
  * E (int64): the latest accepted leg setpoints (10 µm) with a mask of those received, the
  * legs' enable, both clamps' release drive, and per plant-bound message (SimLegSet123_N1,
  * SimLegSet456_N1, SimClampOut_N1, SimClampOut_N2, set by Python from the DBC) its frame id,
@@ -567,7 +567,7 @@ enum {
 
 int pg_bus_layout(void) { return E_SIZE; }
 
-/* One node output for the plant: the E2E check (length, CRC, counter: hil.simcodec.
+/* One node output for the plant: the E2E check (length, CRC, counter: hil.sim.simcodec.
  * FastE2EReceiver's verdicts, by the firmware's rc_e2e_rx_check), then the signals into the
  * latch.  Returns 1 accepted (OK or INITIAL), 0 rejected, -1 not one of the four messages. */
 int pg_bus_take(int64_t *E, int fid, const uint8_t *data, int len)

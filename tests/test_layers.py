@@ -7,6 +7,7 @@ deferred import counts as much as one at the top."""
 from __future__ import annotations
 
 import ast
+import functools
 import json
 import subprocess
 import sys
@@ -69,8 +70,9 @@ def part_of(name: str) -> str | None:
     return None
 
 
-def _all_imports() -> list[Import]:
-    return [imp for mod, path in module_files().items() for imp in imports(mod, path)]
+@functools.cache
+def _all_imports() -> tuple[Import, ...]:
+    return tuple(imp for mod, path in module_files().items() for imp in imports(mod, path))
 
 
 def test_every_import_is_absolute_from_ringclimb() -> None:

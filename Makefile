@@ -1,4 +1,5 @@
-# ringclimb — top-level build.  `make test` is the one test command; `make bench` prints figures.
+# ringclimb — top-level build.  `make test` is the one test command (`make test-fast` its quick
+# tier); `make bench` prints figures.
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 
@@ -123,23 +124,33 @@ SAN_ENV    := LD_PRELOAD=$(ASAN_RT) ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
               UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
               RINGCLIMB_CORE=$(SAN_DIR)/libringcore.so RINGCLIMB_FW=$(SAN_DIR)/ringfw
 PYTEST_ARGS ?=
+PY_PATHS   := ringclimb host hil protocol tests firmware/fuzz/make_corpus.py
 
 test: $(STAMP) firmware-host firmware-san
-	$(PY) -m ruff check host hil protocol tests
-	$(PY) -m protocol.generate --check
+	$(PY) -m ruff check $(PY_PATHS)
+	$(PY) -m ringclimb.protocol.generate --check
 	$(SAN_ENV) $(PY) -m pytest -q $(PYTEST_ARGS)
+
+# The fast tier: ruff, the generated-code check and the tests but the slow tiers (pyproject's
+# markers: climbs in the loop, the Cortex-M4 under QEMU, the wheel build, other tests of
+# seconds), in two workers; no target build, no fuzz pass.  About 50 s on 2 cores.
+FAST_MARKERS := not (climb or target or wheel or slow)
+test-fast: $(STAMP) firmware-host firmware-san
+	$(PY) -m ruff check $(PY_PATHS)
+	$(PY) -m ringclimb.protocol.generate --check
+	$(SAN_ENV) $(PY) -m pytest -q -n 2 -m "$(FAST_MARKERS)" $(PYTEST_ARGS)
 
 bench: $(STAMP) firmware-host
 	@mkdir -p $(BUILD)/bench
 	RINGCLIMB_CORE=$(HOST_DIR)/libringcore.so RINGCLIMB_FW=$(HOST_DIR)/ringfw \
-	  $(PY) -m hil.bench --out $(BUILD)/bench
+	  $(PY) -m ringclimb.hil.bench --out $(BUILD)/bench
 
 # The main job: build everything and climb in the loop (report in build/sim/).
 demo: $(STAMP) firmware-host
-	$(PY) -m host.cli sim --out $(BUILD)/sim
+	$(PY) -m ringclimb sim --out $(BUILD)/sim
 
 lint: $(STAMP)
-	$(PY) -m ruff check host hil protocol tests
+	$(PY) -m ruff check $(PY_PATHS)
 
 clean:
 	rm -rf $(BUILD)

@@ -12,7 +12,7 @@ import struct
 
 from crc import Calculator, Crc16
 
-from protocol.params import param_ids
+from ringclimb.protocol.params import param_ids
 
 PARAM_IDS: dict[str, int] = param_ids()
 

@@ -8,7 +8,7 @@ parameters (:mod:`protocol.params`; the firmware's table is generated from it to
 Safety-relevant frames are E2E protected (:mod:`protocol.e2e`, definition in README.md).
 """
 
-from protocol.db import (
+from ringclimb.protocol.db import (
     DBC_PATH,
     E2E_COUNTER_BYTE,
     E2E_CRC_BYTE,
@@ -29,7 +29,7 @@ from protocol.db import (
     node_message,
     protocol_version,
 )
-from protocol.e2e import (
+from ringclimb.protocol.e2e import (
     CRC8_CHECK,
     CounterChecker,
     E2EReceiver,

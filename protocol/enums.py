@@ -1,7 +1,7 @@
 """Python names for the DBC value tables (``VAL_``) and the heartbeat's fault bits.
 
 Generated from ``protocol/ringclimb.dbc`` by ``protocol/generate.py``; do not edit: run
-``python -m protocol.generate`` (``make protocol``) after changing the DBC. The
+``python -m ringclimb.protocol.generate`` (``make protocol``) after changing the DBC. The
 firmware's constants (``firmware/gen/rc_proto_enums.h``) come from the same tables.
 """
 

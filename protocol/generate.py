@@ -1,7 +1,7 @@
 """Generate every copy of a protocol fact from its one definition, and check the copies.
 
-Run ``python -m protocol.generate`` (or ``make protocol``) after editing ``ringclimb.dbc`` or
-``params.toml`` and commit the files it writes:
+Run ``python -m ringclimb.protocol.generate`` (or ``make protocol``) after editing
+``ringclimb.dbc`` or ``params.toml`` and commit the files it writes:
 
 * ``firmware/gen/ringclimb.h`` / ``ringclimb.c``: cantools' ``generate_c_source`` output of the
   DBC with floating point disabled, post-processed for the freestanding firmware core
@@ -45,9 +45,9 @@ from cantools.database.can import Database
 from cantools.database.can.c_source import camel_to_snake_case
 from cantools.database.can.c_source import generate as cantools_generate
 
-from protocol.db import DBC_PATH, E2E_COUNTER_BYTE, E2E_CRC_BYTE, e2e_table, load_database
-from protocol.db import protocol_version as dbc_protocol_version
-from protocol.params import PARAMS_PATH, ParamDef, load_params
+from ringclimb.protocol.db import DBC_PATH, E2E_COUNTER_BYTE, E2E_CRC_BYTE, e2e_table, load_database
+from ringclimb.protocol.db import protocol_version as dbc_protocol_version
+from ringclimb.protocol.params import PARAMS_PATH, ParamDef, load_params
 
 log = logging.getLogger(__name__)
 
@@ -410,7 +410,7 @@ def _enums_module(db: Database) -> str:
         '"""Python names for the DBC value tables (``VAL_``) and the heartbeat\'s fault bits.',
         "",
         "Generated from ``protocol/ringclimb.dbc`` by ``protocol/generate.py``; do not edit: run",
-        "``python -m protocol.generate`` (``make protocol``) after changing the DBC. The",
+        "``python -m ringclimb.protocol.generate`` (``make protocol``) after changing the DBC. The",
         "firmware's constants (``firmware/gen/rc_proto_enums.h``) come from the same tables.",
         '"""',
         "",
@@ -548,7 +548,8 @@ def stale(root: Path = REPO_ROOT, dbc: Path = DBC_PATH, params: Path = PARAMS_PA
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m protocol.generate", description=__doc__,
+    parser = argparse.ArgumentParser(prog="python -m ringclimb.protocol.generate",
+                                     description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--dbc", type=Path, default=DBC_PATH, help="DBC file")
     parser.add_argument("--params", type=Path, default=PARAMS_PATH, help="parameter table")
@@ -562,7 +563,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.check:
             bad = stale(args.root, args.dbc, args.params)
             for name in bad:
-                log.error("stale: %s (run python -m protocol.generate)", args.root / name)
+                log.error("stale: %s (run python -m ringclimb.protocol.generate)", args.root / name)
             return 1 if bad else 0
         for path in write(args.root, args.dbc, args.params):
             log.info("wrote %s", path)

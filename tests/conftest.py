@@ -11,16 +11,24 @@ from pathlib import Path
 import can
 import pytest
 
-from hil.core import ROOT, Core
-from hil.robot import DEFAULT_ROBOT, Robot
-from protocol.db import database
-from protocol.enums import ClampState
+from ringclimb.hil.bindings.core import ROOT, Core
+from ringclimb.hil.robot import DEFAULT_ROBOT, Robot
+from ringclimb.protocol.db import database
+from ringclimb.protocol.enums import ClampState
 
 # `make test` preloads the AddressSanitizer runtime so this Python process can load the sanitizer
 # build of the core.  It has done its work once the process runs; child processes (the cantools
 # and python-can tools, the sanitizer build of ringfw, which links its own runtime) must not
 # inherit it.
-os.environ.pop("LD_PRELOAD", None)
+_PRELOAD = os.environ.pop("LD_PRELOAD", None)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_setupnodes(config: pytest.Config, specs: list[object]) -> None:
+    """``pytest -n`` (``make test-fast``): the workers are test processes too and load the
+    sanitizer build, so they start with the preload (each then drops it for its children)."""
+    if _PRELOAD is not None:
+        os.environ["LD_PRELOAD"] = _PRELOAD
 
 
 @pytest.fixture(scope="session")
@@ -47,9 +55,8 @@ def require_target() -> None:
     """Skip (loudly) without the Cortex-M4 toolchain and qemu; under CI=true that is a failure."""
     import logging
 
-    from hil import target as tgt
-
-    reason = tgt.toolchain_missing()
+    from ringclimb.hil.target import qemu
+    reason = qemu.toolchain_missing()
     if reason is None:
         return
     logging.getLogger(__name__).warning("%s", reason)
@@ -61,10 +68,9 @@ def require_target() -> None:
 @pytest.fixture(scope="module")
 def build_dir() -> Path:
     """The target images, built once per module (requires the toolchain)."""
-    from hil import target as tgt
-
+    from ringclimb.hil.target import qemu
     require_target()
-    return tgt.build()
+    return qemu.build()
 
 
 ClampInputs = Callable[[can.BusABC, dict[int, bool]], None]

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hil.core import RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
-from hil.reference.circle import circle_from_readings
-from hil.reference.readings import beam_axis_readings_um
-from hil.robot import UM, Robot
+from ringclimb.hil.bindings.core import RC_ERR_DEGENERATE, RC_ERR_RANGE, RC_OK, Core
+from ringclimb.hil.reference.circle import circle_from_readings
+from ringclimb.hil.reference.readings import beam_axis_readings_um
+from ringclimb.hil.robot import UM, Robot
 
 TOL_UM = 1.0
 
@@ -99,6 +100,7 @@ def test_fit_sweep_near_the_degeneracy_boundary(core: Core, robot: Robot) -> Non
     check_against_reference(core, robot, d[ok])
 
 
+@pytest.mark.slow
 @settings(max_examples=2000, deadline=None)
 @given(
     st.lists(

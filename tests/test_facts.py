@@ -23,13 +23,13 @@ from pathlib import Path
 import pytest
 from cantools.database.can.c_source import camel_to_snake_case
 
-from hil.core import ROOT, Core
-from host.params import PARAM_IDS
-from host.seriallink import _CLAMP_NAMES
-from host.telemetry import FaultReport, TelemetryDecoder
-from protocol import generate as gen
-from protocol.db import DBC_PATH, database
-from protocol.enums import (
+from ringclimb.hil.bindings.core import ROOT, Core
+from ringclimb.host.params import PARAM_IDS
+from ringclimb.host.seriallink import _CLAMP_NAMES
+from ringclimb.host.telemetry import FaultReport, TelemetryDecoder
+from ringclimb.protocol import generate as gen
+from ringclimb.protocol.db import DBC_PATH, database
+from ringclimb.protocol.enums import (
     SIGNAL_ENUMS,
     AckResult,
     ClampState,
@@ -38,7 +38,7 @@ from protocol.enums import (
     NodeState,
     RejectReason,
 )
-from protocol.params import PARAMS_PATH, ParamTableError, load_params, param_table
+from ringclimb.protocol.params import PARAMS_PATH, ParamTableError, load_params, param_table
 
 CC = shutil.which("cc") or shutil.which("gcc")
 CORE_FLAGS = [
@@ -205,8 +205,8 @@ def test_host_parameter_ids_are_params_toml() -> None:
 
 
 def test_scenarios_set_only_known_parameters_in_range() -> None:
-    from hil.scenario import list_scenarios, load_scenario
-    from hil.sim import firmware_params
+    from ringclimb.hil.sim.scenario import list_scenarios, load_scenario
+    from ringclimb.hil.sim.simulation import firmware_params
 
     table = {p.name: p for p in param_table()}
     for name in list_scenarios():
@@ -251,7 +251,7 @@ def _ctypes_structures() -> list[type[ct.Structure]]:
         for node in ast.walk(tree):
             if isinstance(node, ast.ClassDef) and any(
                     isinstance(b, ast.Attribute) and b.attr == "Structure" for b in node.bases):
-                module = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+                module = "ringclimb." + ".".join(path.relative_to(ROOT).with_suffix("").parts)
                 cls = getattr(importlib.import_module(module), node.name)
                 assert issubclass(cls, ct.Structure), (module, node.name)
                 found.append(cls)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from hil.core import ROOT
+from ringclimb.hil.bindings.core import ROOT
 
 CHECK = ROOT / "firmware" / "check_layering.py"
 SRC = ROOT / "firmware" / "src"

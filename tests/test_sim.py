@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from hil.core import ROOT
-from hil.scenario import list_scenarios
+from ringclimb.hil.bindings.core import ROOT
+from ringclimb.hil.sim.scenario import list_scenarios
 
 
 def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int, *extra: str) -> dict:
@@ -26,7 +26,7 @@ def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int, *extra: str)
         [
             sys.executable,
             "-m",
-            "host.cli",
+            "ringclimb",
             "sim",
             scenario,
             "--height",
@@ -46,6 +46,7 @@ def sim_cli(ringfw: Path, out: Path, scenario: str, height_mm: int, *extra: str)
     return report
 
 
+@pytest.mark.climb
 def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
     out = tmp_path / "sim"
     r = sim_cli(ringfw, out, "straight_tube", 200)
@@ -85,8 +86,8 @@ def test_straight_tube_climb_and_home(tmp_path: Path, ringfw: Path) -> None:
 def _run(ringfw: Path, monkeypatch: pytest.MonkeyPatch, *commands: tuple) -> dict:
     import dataclasses
 
-    from hil.scenario import Command, load_scenario
-    from hil.sim import Simulation
+    from ringclimb.hil.sim.scenario import Command, load_scenario
+    from ringclimb.hil.sim.simulation import Simulation
 
     monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
     sc = load_scenario("straight_tube")
@@ -97,40 +98,41 @@ def _run(ringfw: Path, monkeypatch: pytest.MonkeyPatch, *commands: tuple) -> dic
 
 
 def test_placement_uses_only_the_allowed_cpus(monkeypatch: pytest.MonkeyPatch) -> None:
-    from hil import sim
-
+    from ringclimb.hil.sim import simulation as sim
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {3, 5, 6}, raising=False)
     assert sim.placement() == ({3}, {5, 6})
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {4}, raising=False)
     assert sim.placement() is None
 
 
+@pytest.mark.climb
 @pytest.mark.skipif(not hasattr(os, "sched_getaffinity"), reason="no CPU affinity here")
 def test_a_pinned_run_leaves_the_callers_affinity_as_it_was(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     before = os.sched_getaffinity(0)
     seen: list[set[int]] = []
-    import hil.sim
+    import ringclimb.hil.sim.simulation
 
-    run = hil.sim.Simulation._run
+    run = ringclimb.hil.sim.simulation.Simulation._run
 
-    def spy(self: hil.sim.Simulation, *args: object) -> object:
+    def spy(self: ringclimb.hil.sim.simulation.Simulation, *args: object) -> object:
         seen.append(os.sched_getaffinity(0))
         seen.extend(os.sched_getaffinity(p.pid) for p in self._procs.values())
         return run(self, *args)
 
-    monkeypatch.setattr(hil.sim.Simulation, "_run", spy)
+    monkeypatch.setattr(ringclimb.hil.sim.simulation.Simulation, "_run", spy)
     r = _run(ringfw, monkeypatch, (0.5, "climb", 10.0))
     assert r["reached_height_mm"] >= 5.0
     assert os.sched_getaffinity(0) == before
-    place = hil.sim.placement()
+    place = ringclimb.hil.sim.simulation.placement()
     if place is None:
         assert seen == [before] * 3
     else:
         assert seen == [place[0]] * 3  # the runner and both nodes, on one of the allowed CPUs
 
 
+@pytest.mark.climb
 def test_stop_mid_phase_finishes_the_interval_and_clamps(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -141,6 +143,7 @@ def test_stop_mid_phase_finishes_the_interval_and_clamps(
     assert r["intervals"] >= 2 and r["sim_time_s"] < 30
 
 
+@pytest.mark.climb
 def test_estop_mid_motion_freezes_legs_and_clamps(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -151,6 +154,7 @@ def test_estop_mid_motion_freezes_legs_and_clamps(
     assert r["sim_time_s"] < 10
 
 
+@pytest.mark.climb
 @pytest.mark.parametrize("scenario", list_scenarios())
 def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
     tmp_path: Path, ringfw: Path, scenario: str
@@ -171,10 +175,10 @@ def test_every_shipped_scenario_passes_its_expectations_on_a_short_climb(
 
 def recheck_oracles(trace: Path, scenario: str):
     """The oracles over a trace's Centring/IkPose/IkLegs frames, in this process."""
-    from hil.oracle_worker import OracleWorker
-    from hil.scenario import load_scenario
-    from host.telemetry import split_name
-    from protocol.db import database
+    from ringclimb.hil.sim.oracle_worker import OracleWorker
+    from ringclimb.hil.sim.scenario import load_scenario
+    from ringclimb.host.telemetry import split_name
+    from ringclimb.protocol.db import database
 
     db = database()
     ids = {m.frame_id for m in db.messages
@@ -191,6 +195,7 @@ def recheck_oracles(trace: Path, scenario: str):
     return worker.finish()
 
 
+@pytest.mark.climb
 def test_same_scenario_and_seed_give_a_byte_identical_trace(tmp_path: Path, ringfw: Path) -> None:
     """Also whether the processes are pinned to CPUs or left to the scheduler."""
     traces = []
@@ -201,6 +206,7 @@ def test_same_scenario_and_seed_give_a_byte_identical_trace(tmp_path: Path, ring
     assert traces[0] == traces[1]
 
 
+@pytest.mark.climb
 def test_resume_after_an_estop_mid_motion_finishes_the_interval_then_climbs_on(
     ringfw: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -17,10 +17,12 @@ from pathlib import Path
 
 import pytest
 
-from hil import replay as rp
-from hil import target as tgt
-from hil.core import ROOT
-from protocol.db import database
+from ringclimb.hil.bindings.core import ROOT
+from ringclimb.hil.target import elf
+from ringclimb.hil.target import replay as rp
+from ringclimb.protocol.db import database
+
+pytestmark = pytest.mark.target  # the Cortex-M4 build under QEMU
 
 log = logging.getLogger(__name__)
 
@@ -36,7 +38,7 @@ def run_dir(build_dir: Path, ringfw: Path, tmp_path_factory: pytest.TempPathFact
     out = tmp_path_factory.mktemp("replay") / "sim"
     env = dict(os.environ, RINGCLIMB_FW=str(ringfw))
     proc = subprocess.run(
-        [sys.executable, "-m", "host.cli", "sim", "straight_tube", "--height", "150", "--out",
+        [sys.executable, "-m", "ringclimb", "sim", "straight_tube", "--height", "150", "--out",
          str(out)], capture_output=True, text=True, timeout=300, cwd=ROOT, env=env, check=False,
     )  # fmt: skip
     report = json.loads((out / "report.json").read_text())
@@ -173,13 +175,13 @@ def test_painted_stack_within_the_static_bound(
     call-graph bound of rc_sim_io_rx (every received frame: the simulation I/O and SimTick to
     the node's I/O and control step, the rest to rc_node_rx) plus the replay loop's frame, and
     near it: the replay went down the deepest chain."""
-    lib = tgt.asm_frames(build_dir / "replay.lst", ["__aeabi_uldivmod", "__aeabi_ldivmod",
+    lib = elf.asm_frames(build_dir / "replay.lst", ["__aeabi_uldivmod", "__aeabi_ldivmod",
                                                     "__udivmoddi4"])
     # indirect calls: the I/O output hook (rc_io_port_t.out) and the HAL's callbacks
-    bound, chain = tgt.callgraph_stack_bound(
+    bound, chain = elf.callgraph_stack_bound(
         build_dir / "obj", "rc_sim_io_rx", lib,
         {"rc_ring_out": ["rc_sim_io_out"], "*": ["rc_hal_can_send", "rc_hal_params_store"]})
-    main = next(f.bytes for f in tgt.stack_frames(build_dir / "obj" / "firmware" / "port")
+    main = next(f.bytes for f in elf.stack_frames(build_dir / "obj" / "firmware" / "port")
                 if f.location.startswith("firmware/port/cortex-m4/replay_main.c")
                 and f.function == "main")
     used = replays[1].run.summary.stack_used
@@ -194,4 +196,4 @@ def test_node_stack_within_budget_over_a_replayed_climb(
     """The painted high-water mark of the node image after replaying a whole climb and homing."""
     for node, r in replays.items():
         log.info("node %d: stack high-water %d B", node, r.run.summary.stack_used)
-        assert 0 < r.run.summary.stack_used <= tgt.STACK_BUDGET_BYTES, node
+        assert 0 < r.run.summary.stack_used <= elf.STACK_BUDGET_BYTES, node

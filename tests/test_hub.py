@@ -70,6 +70,14 @@ class Raw:
                 return None
             self.buf += chunk
 
+    def reply(self, timeout: float = 3.0) -> bytes | None:
+        """Next message that is not a relayed frame (the client may be on a busy bus)."""
+        deadline = time.monotonic() + timeout
+        while True:
+            m = self.msg(max(deadline - time.monotonic(), 0.0))
+            if m is None or not m.startswith(b"< frame "):
+                return m
+
     def frames(self, n: int, timeout: float = 5.0) -> list[tuple[int, float, bytes]]:
         out: list[tuple[int, float, bytes]] = []
         deadline = time.monotonic() + timeout
@@ -284,7 +292,7 @@ def test_malformed_input_is_answered_and_harmless(hub: Hub) -> None:
         bad = Raw(hub.port)
         for line in MALFORMED:
             bad.send(line)
-            m = bad.msg()
+            m = bad.reply()
             assert m is not None and m.startswith(b"< error "), (line, m)
         # a valid frame from the same client still works afterwards
         bad.send("< send 7F0 1 01 >")
@@ -297,7 +305,7 @@ def test_malformed_input_is_answered_and_harmless(hub: Hub) -> None:
         # an overlong message: error, then the hub hangs up
         long = Raw(hub.port)
         long.send(b"< send 123 8 " + b"00 " * 200)
-        assert (long.msg() or b"").startswith(b"< error ")
+        assert (long.reply() or b"").startswith(b"< error ")
         assert long.closed()
         # garbage without any '>' forever: bounded too
         junk = Raw(hub.port)

@@ -21,8 +21,9 @@ required; every other table and key has a default):
   from the start of the run; ``"previous_done"``: ``at_s`` after the previous command completed),
   ``via = "can" | "console"``, ``node`` (0 = the command's usual target).
 * ``[[faults]]`` — faults to inject (:class:`hil.sim.faults.Fault`: ``kind``, ``at_s``,
-  ``duration_s``, and per kind ``ring``, ``sensor``, ``leg``, ``node``, ``rate``,
-  ``magnitude_mm``); see :mod:`hil.sim.faults` and ``docs/faults.md``.
+  ``duration_s`` and the keys of that kind, :data:`hil.sim.faults.FAULT_KINDS`: ``ring``,
+  ``sensor``, ``leg``, ``node``, ``rate``, ``magnitude_mm``, ``delay_ms``, a bump's
+  ``at_height_mm``, ``length_mm``, ``azimuth_deg``); see ``docs/faults.md``.
 * ``[expect]`` — what the run must achieve (:class:`Expectations`).
 
 Validation: unknown tables and keys (named, with the allowed ones listed), wrong types and values
@@ -59,7 +60,7 @@ from ringclimb.hil.plant.sensors import SensorConfig
 from ringclimb.hil.plant.structures import STRUCTURE_KINDS, Structure, structure_fields
 from ringclimb.hil.reference.ik import neutral_height_range
 from ringclimb.hil.robot import UM, Robot
-from ringclimb.hil.sim.faults import Fault
+from ringclimb.hil.sim.faults import FAULT_KINDS, Fault
 
 log = logging.getLogger(__name__)
 
@@ -312,11 +313,7 @@ def scenario_from_dict(data: dict[str, Any], path: Path | None = None) -> Scenar
                       f"command's {commands[-1].at_s:g} s: list commands in time order")
         commands.append(cmd)
 
-    faults = []
-    for i, f in enumerate(data.get("faults", []), start=1):
-        if not isinstance(f, dict):
-            raise err(f"[[faults]] #{i} must be a table")
-        faults.append(_build(Fault, f, f"[[faults]] #{i}", where))
+    faults = [_build_fault(f, i, where) for i, f in enumerate(data.get("faults", []), start=1)]
 
     if control.step_min_mm > control.step_max_mm:
         raise err(f"[control] step_min_mm ({control.step_min_mm:g}) exceeds step_max_mm "
@@ -498,6 +495,22 @@ def _build_structure(table: dict[str, Any], where: str) -> Structure:
             raise ScenarioError(f"{where}: [structure] unknown key {key!r} for kind {kind!r}; "
                                 "allowed keys: kind, " + ", ".join(sorted(allowed)))
     return typing.cast(Structure, _build(cls, rest, f"[structure] ({kind})", where))
+
+
+def _build_fault(table: Any, i: int, where: str) -> Fault:
+    """A ``[[faults]]`` table: its kind's keys only (:attr:`hil.sim.faults.FaultKind.keys`)."""
+    label = f"[[faults]] #{i}"
+    if not isinstance(table, dict):
+        raise ScenarioError(f"{where}: {label} must be a table")
+    kind = table.get("kind")
+    if isinstance(kind, str) and kind in FAULT_KINDS:
+        allowed = FAULT_KINDS[kind].allowed_keys
+        fields = {f.name for f in dataclasses.fields(Fault)}
+        for key in table:
+            if key not in allowed and key in fields:
+                raise ScenarioError(f"{where}: {label} {key!r} does not apply to kind {kind!r}; "
+                                    "its keys: " + ", ".join(allowed))
+    return typing.cast(Fault, _build(Fault, table, label, where))
 
 
 def _build_robot(table: dict[str, Any], where: str) -> Robot:

@@ -27,7 +27,7 @@ import numpy as np
 from ringclimb.hil.plant import Plant
 from ringclimb.hil.reference.ik import neutral_height_range
 from ringclimb.hil.robot import DEFAULT_ROBOT
-from ringclimb.hil.sim.faults import BumpedStructure, FaultInjector
+from ringclimb.hil.sim.faults import FaultInjector, faulted_structure
 from ringclimb.hil.sim.oracle_worker import OracleWorker
 from ringclimb.hil.sim.oracles import Oracles
 from ringclimb.hil.sim.plant_bus import PlantBus
@@ -221,10 +221,10 @@ class Simulation:
              t_wall0: float) -> SimResult:
         sc = self.sc
         db = database()
-        bumps = tuple(f for f in sc.faults if f.kind == "bump")
-        if bumps:  # a bumped surface: the Python plant (the compiled geometry knows no bumps)
-            plant = Plant(BumpedStructure(base=sc.structure, bumps=bumps, s_start_m=sc.start.s_m),
-                          dataclasses.replace(sc.plant_config(), native=False), sc.seed)
+        surface = faulted_structure(sc.structure, sc.faults, sc.start.s_m)
+        if surface is not None:  # a bumped surface: the Python plant (the compiled geometry
+            # knows no bumps)
+            plant = Plant(surface, dataclasses.replace(sc.plant_config(), native=False), sc.seed)
         else:
             plant = sc.build_plant()
         injector = FaultInjector(sc.faults, sc.seed, protected_ids=e2e_protected_ids(db)) \
@@ -377,7 +377,7 @@ class Simulation:
                         active = True
                         last_sent_t = t
                 if injector is not None:
-                    for what, n, _power in injector.node_events(t):
+                    for what, n in injector.node_events(t):
                         self._node_event(what, n, simbus, bus, ls, params)
                     if len(simbus.peers) < 2:
                         simbus.accept_pending()

@@ -2,9 +2,10 @@
 
 ``ringclimb soak --runs N --seed S`` draws, per run: a shipped structure scenario, the sensor
 noise, a climb height and one to three faults of random kinds, times and parameters
-(:data:`hil.sim.faults.FAULT_KINDS`).  Each run climbs with the host's recovery policy on (after a
-fault, once the injected faults are over: `resume` and climb what is left) and returns home.  A
-run counts as
+(:func:`random_fault`; each kind of :data:`hil.sim.faults.FAULT_KINDS` says how its duration
+and size are drawn).  Each run climbs with the host's recovery policy on (after a fault, once
+the injected faults are over: `resume` and climb what is left) and returns home.  A run counts
+as
 
 * *reached* when ring A got within 30 mm of its target height;
 * *stopped safely* when it did not, but ended with a fault reported and both rings clamped;
@@ -39,28 +40,14 @@ REACH_TOLERANCE_MM = 30.0
 
 
 def random_fault(rng: random.Random, t_max_s: float) -> Fault:
+    """A fault of a random kind at a random time; its duration and size as its kind draws them
+    (:attr:`hil.sim.faults.FaultKind.soak`), the other keys alike for every kind.  Every kind's
+    duration is drawn, in the registry's order, whichever kind was chosen, and every key: the
+    runs of a seed depend on nothing but the registry."""
     kind = rng.choice(sorted(FAULT_KINDS))
     at = round(rng.uniform(1.0, t_max_s), 2)
-    dur = {
-        "sensor_no_echo": rng.uniform(0.05, 0.5),
-        "sensor_dead": rng.uniform(3.0, 15.0),
-        "sensor_stuck": rng.uniform(2.0, 10.0),
-        "sensor_spike": rng.uniform(5.0, 30.0),
-        "frame_loss": rng.uniform(2.0, 20.0),
-        "frame_corrupt": rng.uniform(2.0, 20.0),
-        "node_cut_off": rng.uniform(0.5, 5.0),
-        "frame_delay": rng.uniform(1.0, 10.0),
-        "bus_restart": rng.uniform(0.2, 3.0),
-        "node_restart": rng.uniform(0.1, 1.0),
-        "node_power_loss": rng.uniform(0.5, 5.0),
-        "host_silent": 0.0,
-        "leg_stall": rng.uniform(2.0, 10.0),
-        "clamp_no_reach": rng.uniform(2.0, 12.0),
-        "bump": 0.0,
-    }[kind]
-    # a bump the ring can pass (a larger one is a structure the scenario check refuses)
-    size = rng.uniform(2.0, 20.0) if kind == "bump" else rng.choice((-1, 1)) * rng.uniform(10.0,
-                                                                                          80.0)
+    dur = {name: k.soak.duration(rng) for name, k in FAULT_KINDS.items()}[kind]
+    size = FAULT_KINDS[kind].soak.magnitude(rng)
     return Fault(kind=kind, at_s=at, duration_s=round(dur, 2), ring=rng.choice("AB"),
                  sensor=rng.randint(1, 3), leg=rng.randint(1, 6), node=rng.randint(1, 2),
                  rate=round(rng.uniform(0.05, 0.3), 3),

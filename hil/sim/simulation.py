@@ -18,7 +18,8 @@ import os
 import subprocess
 import sys
 import time
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +30,6 @@ from ringclimb.hil.reference.ik import neutral_height_range
 from ringclimb.hil.robot import DEFAULT_ROBOT
 from ringclimb.hil.sim.faults import FaultInjector, faulted_structure
 from ringclimb.hil.sim.oracle_worker import OracleWorker
-from ringclimb.hil.sim.oracles import Oracles
 from ringclimb.hil.sim.plant_bus import PlantBus
 from ringclimb.hil.sim.runner import LockStep, SimBus
 from ringclimb.hil.sim.scenario import (
@@ -143,6 +143,115 @@ class SimResult:
     records: list[Record]
 
 
+SETTLED_STATES = frozenset((NodeState.IDLE, NodeState.BOOT, NodeState.STOPPED, NodeState.ESTOP,
+                            NodeState.FAULT))
+HALTED_STATES = frozenset((NodeState.FAULT, NodeState.ESTOP))
+
+# the messages whose frames the host decodes (the oracles' sets, the run's state); the others
+# are length-checked as the decoder would
+_DECODED = ("Heartbeat_N1", "FaultReport", "ParamReply", "Centring", "IkPose", "IkLegs",
+            "CommandAck")
+_ORACLE_SETS = ("Centring", "IkPose", "IkLegs")
+
+
+@dataclass(slots=True)
+class HostView:
+    """What the host learns from the nodes' frames (the lock-step runner's ``on_frames``, once
+    per tick), and the oracles' frames, handed to the oracle process in batches."""
+
+    decoder: FastTelemetryDecoder
+    #: per frame id: (what to do, name, DBC length, E2E parameters): 0 a length check, 1 a
+    #: length check and the oracles, 2 decoded (after the E2E check when protected)
+    kinds: dict[int, tuple[int, str, int, Any]]
+    oracle_add: Callable[[int, bytes, float], None]
+    node1: NodeState = NodeState.BOOT
+    faults: list[dict[str, Any]] = field(default_factory=list)
+    param_errors: list[str] = field(default_factory=list)
+    rejected_frames: int = 0
+    #: CAN commands not yet acknowledged: Seq -> (signals, time sent, tries)
+    unacked: dict[int, tuple[dict[str, int], float, int]] = field(default_factory=dict)
+
+    @classmethod
+    def of(cls, db: Any, oracle_add: Callable[[int, bytes, float], None]) -> HostView:
+        wanted = {m.frame_id for m in db.messages
+                  if m.name in _DECODED or split_name(m.name)[0] in _DECODED}
+        oracle_ids = {m.frame_id for m in db.messages
+                      if split_name(m.name)[0] in _ORACLE_SETS}
+        e2e = e2e_table(db)
+        kinds = {m.frame_id: (0 if m.frame_id not in wanted else 1 if m.frame_id in oracle_ids
+                              else 2, m.name, m.length, e2e.get(m.frame_id))
+                 for m in db.messages}
+        return cls(FastTelemetryDecoder(db), kinds, oracle_add)
+
+    def on_frames(self, frames: list[tuple[int, bytes]], t: float) -> None:
+        kinds = self.kinds
+        oracle_add = self.oracle_add
+        for fid, data in frames:
+            kind, name, length, info = kinds[fid]
+            if kind != 2:
+                if len(data) != length:
+                    raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
+                if kind:
+                    oracle_add(fid, data, t)
+                continue
+            self._decoded(fid, data, t, info)
+
+    def _decoded(self, fid: int, data: bytes, t: float, info: Any) -> None:
+        if info is not None and e2e_check_bytes(info, data) is not Verdict.OK:
+            self.rejected_frames += 1  # a corrupted safety frame: the CRC catches it
+            return
+        try:
+            objs = self.decoder.decode(fid, data, t)
+        except ValueError:  # a value outside the DBC's choices: rejected, counted
+            self.rejected_frames += 1
+            return
+        for obj in objs:
+            if isinstance(obj, Heartbeat) and obj.node == 1:
+                self.node1 = obj.state
+            elif isinstance(obj, FaultReport):
+                self.faults.append({"t_s": t, "node": obj.node, "code": str(obj.code)})
+            elif isinstance(obj, CommandAck):
+                self.unacked.pop(obj.seq, None)
+            elif isinstance(obj, ParamReply) and obj.status != 0:
+                self.param_errors.append(f"node {obj.node} param {obj.param_id}: "
+                                         f"{obj.status!s}")
+
+
+@dataclass(slots=True)
+class _Run:
+    """What the phases of one run share (:meth:`Simulation._run`)."""
+
+    ls: LockStep
+    plant: Plant
+    bus: PlantBus
+    simbus: SimBus
+    view: HostView
+    injector: FaultInjector | None
+    consoles: dict[int, str]
+    params: dict[str, int]
+    sender: E2ESender
+    #: the commands still to send (the scenario's, and the recovery policy's)
+    queue: list[Command]
+    s_a0: float  # ring A's start along the structure (m)
+    cycle_s: list[float]  # ring A along the structure at the start and at each clamp (m)
+    bar: Any = None
+    serial_link: SerialLink | None = None
+    seq: int = 0
+    active: bool = False  # a command is under way
+    climbed: bool = False
+    last_sent_t: float = 0.0
+    last_done_t: float = 0.0
+    #: this tick, before the step: node 1 has settled; the recovery policy is in force (after
+    #: a climb, with faults injected, resumes left)
+    settled: bool = False
+    recovering: bool = False
+    idle_since: float | None = None
+    halted_since: float | None = None
+    a_was_open: bool = False
+    cycles: int = 0
+    records: list[Record] = field(default_factory=list)
+
+
 class Simulation:
     """One scenario in the loop: the runner's bus, both firmware nodes, the plant, the
     oracles."""
@@ -219,6 +328,21 @@ class Simulation:
 
     def _run(self, simbus: SimBus, consoles: dict[int, str], params: dict[str, int],
              t_wall0: float) -> SimResult:
+        """The run in its phases: set-up, one :meth:`_tick` per period until the run is over,
+        the end (the rest of the trace, the last checks, the report)."""
+        run = self._set_up(simbus, consoles, params)
+        try:
+            while self._tick(run):
+                pass
+        finally:
+            self._close(run)
+        return self._end(run, t_wall0)
+
+    # ---- set-up -----------------------------------------------------------------------------
+    def _set_up(self, simbus: SimBus, consoles: dict[int, str], params: dict[str, int]
+                ) -> _Run:
+        """The plant (with the faults of its surface), the injector, the lock-step runner, the
+        host's view of the frames; the scenario's parameters queued for both nodes."""
         sc = self.sc
         db = database()
         surface = faulted_structure(sc.structure, sc.faults, sc.start.s_m)
@@ -232,71 +356,10 @@ class Simulation:
         self.injector = injector
         bus = PlantBus(plant, injector)
         simbus.faults = injector
-        oracle_worker = self._oracle_worker
-        oracles = oracle_worker.oracles
-        decoder = FastTelemetryDecoder(db)
-        state: dict[str, Any] = {"node1": NodeState.BOOT, "faults": [], "param_errors": [],
-                                 "rejected_frames": 0}
-        protected = e2e_protected_ids(db)
-        # only these produce objects the oracles or the run's state look at; the others are
-        # length-checked as the decoder would
-        used = {"Heartbeat_N1", "FaultReport", "ParamReply", "Centring", "IkPose", "IkLegs",
-                "CommandAck"}
-        wanted = {m.frame_id for m in db.messages
-                  if m.name in used or split_name(m.name)[0] in used}
-        lengths = {m.frame_id: (m.name, m.length) for m in db.messages}
-        # The oracles' sets go to the oracle process in batches (their lengths checked here,
-        # as the decoder would): the same checks with the same simulated times, in order.
-        oracle_ids = {m.frame_id for m in db.messages
-                      if split_name(m.name)[0] in ("Centring", "IkPose", "IkLegs")}
-        # CAN commands not yet acknowledged: Seq -> (signals, time sent, tries); resent with the
-        # same Seq (a node re-acks a retried Seq without acting twice) until acked
-        unacked: dict[int, tuple[dict[str, int], float, int]] = {}
-
-        def check_pending() -> None:
-            bus.idle()  # the plant's invariants of the last tick, while the nodes compute
-
-        # per frame id: (what to do, name, DBC length, E2E parameters): 0 a length check, 1 a
-        # length check and the oracles, 2 decoded (after the E2E check when protected)
-        e2e = e2e_table(db)
-        kinds = {fid: (0 if fid not in wanted else 1 if fid in oracle_ids else 2,
-                       name, length, e2e.get(fid) if fid in protected else None)
-                 for fid, (name, length) in lengths.items()}
-        oracle_add = oracle_worker.add
-
-        def on_frames(frames: list[tuple[int, bytes]], t: float) -> None:
-            for fid, data in frames:
-                kind, name, length, info = kinds[fid]
-                if kind != 2:
-                    if len(data) != length:
-                        raise ValueError(f"{name}: {len(data)} bytes, DBC says {length}")
-                    if kind:
-                        oracle_add(fid, data, t)
-                    continue
-                on_decoded(fid, data, t, info)
-
-        def on_decoded(fid: int, data: bytes, t: float, info: Any) -> None:
-            if info is not None and e2e_check_bytes(info, data) is not Verdict.OK:
-                state["rejected_frames"] += 1  # a corrupted safety frame: the CRC catches it
-                return
-            try:
-                objs = decoder.decode(fid, data, t)
-            except ValueError:  # a value outside the DBC's choices: rejected, counted
-                state["rejected_frames"] += 1
-                return
-            for obj in objs:
-                if isinstance(obj, Heartbeat) and obj.node == 1:
-                    state["node1"] = obj.state
-                elif isinstance(obj, FaultReport):
-                    state["faults"].append({"t_s": t, "node": obj.node, "code": str(obj.code)})
-                elif isinstance(obj, CommandAck):
-                    unacked.pop(obj.seq, None)
-                elif isinstance(obj, ParamReply) and obj.status != 0:
-                    state["param_errors"].append(f"node {obj.node} param {obj.param_id}: "
-                                                 f"{obj.status!s}")
-
+        view = HostView.of(db, self._oracle_worker.add)
+        # bus.idle: the plant's invariants of the last tick, while the nodes compute
         ls = LockStep(simbus, bus, sc.control.period_ms,
-                      self.out / "trace.log" if self.out else None, on_frames, check_pending)
+                      self.out / "trace.log" if self.out else None, view.on_frames, bus.idle)
         self.lockstep = ls
         # the scenario's firmware parameters, to both nodes, before anything moves
         req = db.get_message_by_name("ParamRequest")
@@ -305,173 +368,213 @@ class Simulation:
                 ls.queue_host_frame(req.frame_id, req.encode({
                     "Target": node, "Op": 1, "Seq": (2 * k + node) & 0xFF,
                     "ParamId": PARAM_IDS[name], "Value": value}))
-        sender = E2ESender(db)
-        serial_link: SerialLink | None = None
-        queue = list(sc.commands)
-        last_sent_t = 0.0
-        last_done_t = 0.0
-        active = False
-        seq = 0
-        records: list[Record] = []
         bar = None
         if self.progress and sys.stderr.isatty():
             from tqdm import tqdm
 
             bar = tqdm(total=int(sc.timeout_s), desc=sc.name, unit="sim s", file=sys.stderr)
-        settled_states = (NodeState.IDLE, NodeState.BOOT, NodeState.STOPPED, NodeState.ESTOP,
-                          NodeState.FAULT)
-        idle_since: float | None = None
-        halted_since: float | None = None
-        climbed = False
-        a_was_open = False
-        cycles = 0
-        start = bus.start
-        cycle_s: list[float] = [start.s_m[0]]
-        target_mm = sc.target_height_mm  # the scenario's: fixed for the run
-        halted_states = (NodeState.FAULT, NodeState.ESTOP)
-        timeout_s = sc.timeout_s
-        s_a0 = start.s_m[0]
-        try:
-            while True:
-                t = ls.time_s
-                if not t < timeout_s:
-                    break
-                settled = state["node1"] in settled_states
-                if active and settled and t - last_sent_t > 0.5:
-                    active = False
-                    last_done_t = t
-                # the recovery policy keeps the rest of the plan (home) while a fault is being
-                # recovered from, or while the robot is short of its target after a climb
-                recovering = (self.auto_resume and injector is not None and climbed
-                              and self.resumes < MAX_RESUMES)
-                short = target_mm - self.reached_mm > 30.0
-                hold_queue = recovering and bool(queue) and queue[0].command not in (
-                    "resume", "climb") and (state["node1"] == NodeState.FAULT
-                                            or (short and settled and not active))
-                if queue and not hold_queue:
-                    cmd = queue[0]
-                    base = last_done_t if cmd.after == "previous_done" else 0.0
-                    urgent = cmd.command in ("stop", "estop")
-                    ready = t >= base + cmd.at_s and t > 0.2 and (urgent or not active)
-                    if ready and (urgent or cmd.after != "previous_done" or not active):
-                        queue.pop(0)
-                        target = cmd.node if cmd.node else (
-                            1 if cmd.command in ("climb", "descend", "home") else 15)
-                        if cmd.via == "console":
-                            if serial_link is None:
-                                serial_link = SerialLink({1: consoles[1]})
-                            serial_link.command(1, cmd.command.upper(), int(cmd.mm),
-                                                check=False)
-                        elif injector is not None and injector.host_silent(t):
-                            log.info("t=%.2f s: the host is silent: %s not sent", t,
-                                     cmd.command)
-                        else:
-                            seq = (seq + 1) & 0xFF
-                            signals = {"Target": target, "Command": COMMANDS[cmd.command],
-                                       "Seq": seq, "Arg": int(cmd.mm)}
-                            ls.queue_host_frame(0x010, sender.protect("HostCommand", signals))
-                            unacked[seq] = (signals, t, 1)
-                        log.info("t=%.2f s: %s %s via %s", t, cmd.command, cmd.mm or "",
-                                 cmd.via)
-                        climbed = climbed or cmd.command == "climb"
-                        active = True
-                        last_sent_t = t
-                if injector is not None:
-                    for what, n in injector.node_events(t):
-                        self._node_event(what, n, simbus, bus, ls, params)
-                    if len(simbus.peers) < 2:
-                        simbus.accept_pending()
-                for s_, (signals, t_sent, tries) in list(unacked.items()) if unacked else ():
-                    if t - t_sent >= COMMAND_RETRY_S:
-                        if tries >= COMMAND_TRIES or (injector is not None
-                                                      and injector.host_silent(t)):
-                            unacked.pop(s_)
-                            log.warning("t=%.2f s: command Seq %d not acknowledged after %d "
-                                        "tries", t, s_, tries)
-                        else:
-                            ls.queue_host_frame(0x010, sender.protect("HostCommand", signals))
-                            unacked[s_] = (signals, t, tries + 1)
-                            self.command_retries += 1
-                ls.step()
-                if bar is not None and ls.tick % 50 == 0:
-                    bar.update(1)
-                if self.realtime:
-                    time.sleep(sc.control.period_ms / 1000.0)
-                s_a = plant.ring_s(0)  # the full truth() only for the records
-                reached = (s_a - s_a0) * 1e3
-                if reached > self.reached_mm:
-                    self.reached_mm = reached
-                a_open = plant.clamps[0].fraction < 1.0
-                if a_was_open and not a_open:
-                    cycles += 1
-                    cycle_s.append(s_a)
-                a_was_open = a_open
-                if ls.tick % 10 == 0:
-                    legs, p_a, p_b, clamp, err = plant.record()
-                    records.append(Record(
-                        t, [x * 1e3 for x in legs], p_a, p_b, [1.0 - f for f in clamp],
-                        [e * 1e3 for e in err], state["node1"].name))
-                halted = state["node1"] in halted_states
-                if plant.fallen:
-                    break
-                short = target_mm - self.reached_mm > 30.0
-                if (recovering and settled and not halted and not active and short
-                        and injector is not None and not injector.any_active(t)
-                        and not any(c.command == "climb" for c in queue)):
-                    # the job ended short of its target without a fault (a node restarted and
-                    # forgot it): climb the rest
-                    self.resumes += 1
-                    left = target_mm - self.reached_mm
-                    queue = [Command(command="climb", mm=round(left, 1), at_s=0.5,
-                                     after="previous_done"), *queue]
-                    last_done_t = t
-                    log.info("t=%.2f s: short of the target: climb the %.0f mm left", t, left)
-                if (halted and self.auto_resume and self.resumes < MAX_RESUMES
-                        and not (injector is not None and injector.any_active(t))
-                        and not any(c.command == "resume" for c in queue)):
-                    self.resumes += 1
-                    left = target_mm - self.reached_mm
-                    again = [Command(command="resume", at_s=0.5, after="previous_done")]
-                    if left > 30.0:
-                        again.append(Command(command="climb", mm=round(left, 1), at_s=1.0,
-                                             after="previous_done"))
-                    queue = [*again, *(c for c in queue if c.command != "climb")]
-                    active = False
-                    last_done_t = t
-                    log.info("t=%.2f s: fault: resume and climb the %.0f mm left", t, left)
-                waiting = (recovering and (halted or short) and injector is not None
-                           and injector.will_clear(t))
-                if halted and not waiting and not any(c.command == "resume" for c in queue):
-                    halted_since = t if halted_since is None else halted_since
-                    if t - halted_since > 1.0:
-                        break
+        s_a0 = bus.start.s_m[0]
+        return _Run(ls=ls, plant=plant, bus=bus, simbus=simbus, view=view, injector=injector,
+                    consoles=consoles, params=params, sender=E2ESender(db),
+                    queue=list(sc.commands), s_a0=s_a0, cycle_s=[s_a0], bar=bar)
+
+    # ---- one period -------------------------------------------------------------------------
+    def _tick(self, run: _Run) -> bool:
+        """One period: the host's commands, the faults of the node processes, the commands
+        sent again, the step (the plant, both nodes, the host's view and the oracles' feed),
+        the progress, the host's recovery policy.  False when the run is over."""
+        t = run.ls.time_s
+        if not t < self.sc.timeout_s:
+            return False
+        self._commands(run, t)
+        if run.injector is not None:
+            self._node_faults(run, t)
+        if run.view.unacked:
+            self._resend(run, t)
+        run.ls.step()
+        self._progress(run, t)
+        if run.plant.fallen:
+            return False
+        state = run.view.node1
+        halted = state in HALTED_STATES
+        short = self.sc.target_height_mm - self.reached_mm > 30.0
+        if self.auto_resume:
+            self._recover(run, t, halted, short)
+        return not self._over(run, t, halted, short)
+
+    def _commands(self, run: _Run, t: float) -> None:
+        """The host's side before the step: whether the last command is done, and the next
+        command of the plan when it is due."""
+        state = run.view.node1
+        run.settled = settled = state in SETTLED_STATES
+        if run.active and settled and t - run.last_sent_t > 0.5:
+            run.active = False
+            run.last_done_t = t
+        # the recovery policy keeps the rest of the plan (home) while a fault is being
+        # recovered from, or while the robot is short of its target after a climb
+        run.recovering = recovering = (self.auto_resume and run.injector is not None
+                                       and run.climbed and self.resumes < MAX_RESUMES)
+        queue = run.queue
+        if not queue:
+            return
+        if recovering and queue[0].command not in ("resume", "climb"):
+            short = self.sc.target_height_mm - self.reached_mm > 30.0
+            if state == NodeState.FAULT or (short and settled and not run.active):
+                return  # held
+        cmd = queue[0]
+        base = run.last_done_t if cmd.after == "previous_done" else 0.0
+        urgent = cmd.command in ("stop", "estop")
+        ready = t >= base + cmd.at_s and t > 0.2 and (urgent or not run.active)
+        if ready and (urgent or cmd.after != "previous_done" or not run.active):
+            queue.pop(0)
+            self._send(run, cmd, t)
+            run.climbed = run.climbed or cmd.command == "climb"
+            run.active = True
+            run.last_sent_t = t
+
+    def _send(self, run: _Run, cmd: Command, t: float) -> None:
+        """One command of the plan: over the console, or over CAN (kept until acknowledged)."""
+        target = cmd.node if cmd.node else (
+            1 if cmd.command in ("climb", "descend", "home") else 15)
+        if cmd.via == "console":
+            if run.serial_link is None:
+                run.serial_link = SerialLink({1: run.consoles[1]})
+            run.serial_link.command(1, cmd.command.upper(), int(cmd.mm), check=False)
+        elif run.injector is not None and run.injector.host_silent(t):
+            log.info("t=%.2f s: the host is silent: %s not sent", t, cmd.command)
+        else:
+            run.seq = seq = (run.seq + 1) & 0xFF
+            signals = {"Target": target, "Command": COMMANDS[cmd.command], "Seq": seq,
+                       "Arg": int(cmd.mm)}
+            run.ls.queue_host_frame(0x010, run.sender.protect("HostCommand", signals))
+            run.view.unacked[seq] = (signals, t, 1)
+        log.info("t=%.2f s: %s %s via %s", t, cmd.command, cmd.mm or "", cmd.via)
+
+    def _node_faults(self, run: _Run, t: float) -> None:
+        """Fault injection on the node processes: stopped and started again; a node that
+        (re)connected taken onto the bus."""
+        assert run.injector is not None
+        for what, n in run.injector.node_events(t):
+            self._node_event(what, n, run)
+        if len(run.simbus.peers) < 2:
+            run.simbus.accept_pending()
+
+    def _resend(self, run: _Run, t: float) -> None:
+        """CAN commands not acknowledged within COMMAND_RETRY_S sent again with the same Seq
+        (a node re-acks a retried Seq without acting twice), up to COMMAND_TRIES times."""
+        unacked = run.view.unacked
+        for s_, (signals, t_sent, tries) in list(unacked.items()):
+            if t - t_sent >= COMMAND_RETRY_S:
+                if tries >= COMMAND_TRIES or (run.injector is not None
+                                              and run.injector.host_silent(t)):
+                    unacked.pop(s_)
+                    log.warning("t=%.2f s: command Seq %d not acknowledged after %d tries", t,
+                                s_, tries)
                 else:
-                    halted_since = None
-                if not queue and not active and settled and not waiting:
-                    idle_since = t if idle_since is None else idle_since
-                    if t - idle_since > 0.5:
-                        break
-                else:
-                    idle_since = None
-        finally:
-            if bar is not None:
-                bar.close()
-            if serial_link is not None:
-                serial_link.close()
-            ls.close()
-        check_pending()
-        oracle_worker.finish()
+                    run.ls.queue_host_frame(0x010, run.sender.protect("HostCommand", signals))
+                    unacked[s_] = (signals, t, tries + 1)
+                    self.command_retries += 1
+
+    def _progress(self, run: _Run, t: float) -> None:
+        """After the step: the progress bar (and the wall-clock pace), the height reached,
+        the climbing cycles, a record every ten ticks."""
+        ls, plant = run.ls, run.plant
+        if run.bar is not None and ls.tick % 50 == 0:
+            run.bar.update(1)
+        if self.realtime:
+            time.sleep(self.sc.control.period_ms / 1000.0)  # pacing, not a wait
+        s_a = plant.ring_s(0)  # the full truth() only for the records
+        reached = (s_a - run.s_a0) * 1e3
+        if reached > self.reached_mm:
+            self.reached_mm = reached
+        a_open = plant.clamps[0].fraction < 1.0
+        if run.a_was_open and not a_open:
+            run.cycles += 1
+            run.cycle_s.append(s_a)
+        run.a_was_open = a_open
+        if ls.tick % 10 == 0:
+            legs, p_a, p_b, clamp, err = plant.record()
+            run.records.append(Record(
+                t, [x * 1e3 for x in legs], p_a, p_b, [1.0 - f for f in clamp],
+                [e * 1e3 for e in err], run.view.node1.name))
+
+    def _recover(self, run: _Run, t: float, halted: bool, short: bool) -> None:
+        """The host's recovery policy (``auto_resume``): once no injected fault is active, a
+        job that ended short of its target climbs the rest, and a fault is resumed (then the
+        rest climbed), at most MAX_RESUMES times."""
+        injector = run.injector
+        target_mm = self.sc.target_height_mm
+        if (run.recovering and run.settled and not halted and not run.active and short
+                and injector is not None and not injector.any_active(t)
+                and not any(c.command == "climb" for c in run.queue)):
+            # the job ended short of its target without a fault (a node restarted and forgot
+            # it): climb the rest
+            self.resumes += 1
+            left = target_mm - self.reached_mm
+            run.queue = [Command(command="climb", mm=round(left, 1), at_s=0.5,
+                                 after="previous_done"), *run.queue]
+            run.last_done_t = t
+            log.info("t=%.2f s: short of the target: climb the %.0f mm left", t, left)
+        if (halted and self.resumes < MAX_RESUMES
+                and not (injector is not None and injector.any_active(t))
+                and not any(c.command == "resume" for c in run.queue)):
+            self.resumes += 1
+            left = target_mm - self.reached_mm
+            again = [Command(command="resume", at_s=0.5, after="previous_done")]
+            if left > 30.0:
+                again.append(Command(command="climb", mm=round(left, 1), at_s=1.0,
+                                     after="previous_done"))
+            run.queue = [*again, *(c for c in run.queue if c.command != "climb")]
+            run.active = False
+            run.last_done_t = t
+            log.info("t=%.2f s: fault: resume and climb the %.0f mm left", t, left)
+
+    def _over(self, run: _Run, t: float, halted: bool, short: bool) -> bool:
+        """The run is over: halted (a fault or an estop) for 1 s with nothing to come, or idle
+        for 0.5 s with the plan done."""
+        injector = run.injector
+        waiting = (run.recovering and (halted or short) and injector is not None
+                   and injector.will_clear(t))
+        if halted and not waiting and not any(c.command == "resume" for c in run.queue):
+            run.halted_since = t if run.halted_since is None else run.halted_since
+            if t - run.halted_since > 1.0:
+                return True
+        else:
+            run.halted_since = None
+        if not run.queue and not run.active and run.settled and not waiting:
+            run.idle_since = t if run.idle_since is None else run.idle_since
+            if t - run.idle_since > 0.5:
+                return True
+        else:
+            run.idle_since = None
+        return False
+
+    # ---- the end ----------------------------------------------------------------------------
+    def _close(self, run: _Run) -> None:
+        """The progress bar, the console and the trace (the rest of it written), also after an
+        error."""
+        if run.bar is not None:
+            run.bar.close()
+        if run.serial_link is not None:
+            run.serial_link.close()
+        run.ls.close()
+
+    def _end(self, run: _Run, t_wall0: float) -> SimResult:
+        """The last tick's invariant check, the oracle process's last batch and figures, the
+        climbing cycles, the report."""
+        run.bus.idle()
+        self._oracle_worker.finish()
         # climbing cycles only (homing and descents move down), and only full ones: not the
         # first (it starts from the placement height) nor the last (it stops at the target)
-        climbing = [float(a) for a in np.diff(cycle_s) * 1e3 if a > 0]
+        climbing = [float(a) for a in np.diff(run.cycle_s) * 1e3 if a > 0]
         self.full_cycle_ascents_mm = climbing[1:-1]
-        return self._report(ls, plant, oracles, state, records, cycles, start, t_wall0)
+        return self._report(run, t_wall0)
 
-    def _node_event(self, what: str, n: int, simbus: SimBus, bus: PlantBus, ls: LockStep,
-                    params: dict[str, int]) -> None:
+    def _node_event(self, what: str, n: int, run: _Run) -> None:
         """Fault injection: stop node n's process (its clamp springs shut, its drives stop:
         the plant sees it unpowered), or start it again and give it the scenario's parameters
         as a host does when a node boots."""
+        ls, simbus, bus = run.ls, run.simbus, run.bus
         p = self._procs[n]
         if what == "stop":
             p.kill()
@@ -488,16 +591,16 @@ class Simulation:
         while len(simbus.peers) < 2 and time.monotonic() < deadline:
             simbus.accept_pending()
         req = database().get_message_by_name("ParamRequest")
-        for k, (name, value) in enumerate(params.items()):
+        for k, (name, value) in enumerate(run.params.items()):
             ls.queue_host_frame(req.frame_id, req.encode({
                 "Target": n, "Op": 1, "Seq": (100 + k) & 0xFF,
                 "ParamId": PARAM_IDS[name], "Value": value}))
         log.info("t=%.2f s: node %d started again", ls.time_s, n)
 
-    def _report(self, ls: LockStep, plant: Any, oracles: Oracles,
-                state: dict[str, Any], records: list[Record], cycles: int, start: Any,
-                t_wall0: float) -> SimResult:
+    def _report(self, run: _Run, t_wall0: float) -> SimResult:
         sc = self.sc
+        ls, plant, view, start = run.ls, run.plant, run.view, run.bus.start
+        oracles = self._oracle_worker.oracles
         wall = time.perf_counter() - t_wall0
         truth = plant.truth()
         mon = plant.monitor
@@ -517,8 +620,8 @@ class Simulation:
             "collisions": collisions <= ex.collisions,
             "ik": oracles.stats.ik_max_err_um <= ex.ik_max_err_um and oracles.stats.ik_checked > 0,
             "centring_oracle": oracles.stats.fit_max_err_um <= ex.fit_max_err_um,
-            "no_fault": state["node1"] != NodeState.FAULT,
-            "params_accepted": not state["param_errors"],
+            "no_fault": view.node1 != NodeState.FAULT,
+            "params_accepted": not view.param_errors,
         }
         if ex.reach_mm is not None:
             checks["reach"] = reached_mm >= ex.reach_mm - ex.reach_tolerance_mm
@@ -543,7 +646,7 @@ class Simulation:
             "wall_time_s": round(wall, 3),
             "realtime_factor": round(ls.time_s / wall, 2) if wall > 0 else math.inf,
             "intervals": oracles.stats.ik_checked,
-            "cycles": cycles,
+            "cycles": run.cycles,
             "ascent_share_of_bound": None if ascent_share is None else round(ascent_share, 4),
             "max_centring_error_mm": round(max_err, 3),
             "ik_max_err_um": oracles.stats.ik_max_err_um,
@@ -555,19 +658,19 @@ class Simulation:
             "falls": falls,
             "collisions": collisions,
             "min_gap_mm": round(min(mon.min_gap_m) * 1e3, 3),
-            "faults": state["faults"],
-            "param_errors": state["param_errors"],
+            "faults": view.faults,
+            "param_errors": view.param_errors,
             "rejected_plant_inputs": ls.rejected_inputs,
-            "final_state": state["node1"].name,
+            "final_state": view.node1.name,
             "final_clamps_open": [round(1.0 - f, 3) for f in truth.clamp_fraction],
             "faults_injected": [] if self.injector is None else [
                 {"t_s": round(i.t_s, 3), "kind": i.kind, "detail": i.detail}
                 for i in self.injector.log],
             "command_retries": self.command_retries,
-            "rejected_node_frames": state["rejected_frames"],
+            "rejected_node_frames": view.rejected_frames,
             "resumes": self.resumes,
         }
-        return SimResult(report, records)
+        return SimResult(report, run.records)
 
 
 def write_outputs(result: SimResult, out: Path) -> None:

@@ -15,6 +15,7 @@ from typing import Any
 
 import serial
 
+from ringclimb.host import cliargs
 from ringclimb.host.link import LinkError, LinkTimeoutError
 from ringclimb.host.seriallink import strip_crc, with_crc
 
@@ -81,7 +82,9 @@ def register(sub: Any) -> None:
     p = sub.add_parser("console", help="talk to a node's serial console",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("port", help="serial port, e.g. /dev/pts/3 (as printed by the node)")
-    p.add_argument("--baudrate", type=int, default=115200)
-    p.add_argument("--timeout", type=float, default=2.0, help="seconds to wait for a reply")
+    p.add_argument("--baudrate", type=cliargs.positive_int("baud rate"), default=115200,
+                   help="serial speed (a pty ignores it)")
+    p.add_argument("--timeout", type=cliargs.positive_float("timeout"), default=2.0,
+                   help="seconds to wait for a reply")
     p.add_argument("--crc", action="store_true", help="machine mode (CRC on every line)")
     p.set_defaults(func=run)

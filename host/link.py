@@ -31,22 +31,69 @@ class LinkTimeoutError(LinkError, TimeoutError):
     """The node did not answer in time."""
 
 
+#: the largest distance a CLIMB/DESCEND may ask for (the firmware's RC_CLIMB_MAX_MM; a refusal
+#: for a bad distance carries it in the ack's detail)
+CLIMB_MAX_MM = 20_000
+
+
+def fault_names(bits: int) -> str:
+    """Active fault bits by name (``PEER_TIMEOUT|ESTOP``), ``none`` for 0."""
+    names = [f.name or "" for f in FaultBit if f.value & bits]
+    unknown = bits & ~sum(f.value for f in FaultBit)
+    if unknown:
+        names.append(f"0x{unknown:x}")
+    return "|".join(names) if names else "none"
+
+
+def refusal_reason(ack: Ack) -> str:
+    """Why a node refused a command, in words, with the limit that was hit."""
+    res, cmd, state = ack.result, ack.command, ack.state.name
+    if res is AckResult.BAD_ARG and cmd in (Command.CLIMB, Command.DESCEND):
+        return f"distance must be 1..{ack.detail or CLIMB_MAX_MM} mm"
+    if res is AckResult.FAULT_ACTIVE:
+        return f"a fault is active ({fault_names(ack.detail)}, state {state}): resume first"
+    if res is AckResult.BUSY:
+        return f"the robot is busy (state {state}): stop it or wait"
+    if res is AckResult.REFUSED_STATE:
+        return f"not allowed in state {state}"
+    if res is AckResult.INTERLOCK:
+        return "clamp interlock: the other ring is not confirmed clamped"
+    if res is AckResult.NOT_MASTER:
+        return f"node {ack.node} is not the gait master (motion commands go to node 1)"
+    if res is AckResult.UNKNOWN_COMMAND:
+        return "the node does not know this command"
+    return f"{res.name} (state {state}, detail {ack.detail})"
+
+
 class CommandRefusedError(LinkError):
     """The node answered a command with a refusal (the ack says why)."""
 
     def __init__(self, ack: Ack) -> None:
-        super().__init__(
-            f"node {ack.node} refused {ack.command.name}: {ack.result.name} "
-            f"(state {ack.state.name}, detail {ack.detail})"
-        )
+        super().__init__(f"{ack.command.name.lower()} refused by node {ack.node}: "
+                         f"{refusal_reason(ack)}")
         self.ack = ack
+
+
+#: what a parameter status means, for messages
+PARAM_STATUS_TEXT = {
+    ParamStatus.UNKNOWN_ID: "no such parameter on the node",
+    ParamStatus.OUT_OF_RANGE: "value out of range",
+    ParamStatus.READ_ONLY: "read-only",
+    ParamStatus.REFUSED_MOVING: "the robot is not idle (moving, stopped, e-stopped or in "
+                                "fault): parameters change only while it is idle",
+    ParamStatus.BAD_OP: "the node does not know this operation",
+    ParamStatus.STORE_FAILED: "not stored (non-volatile write failed), nothing changed",
+    ParamStatus.REFUSED_UNCLAMPED: "a ring is not confirmed clamped: parameters change only "
+                                   "with both rings clamped",
+}
 
 
 class ParamError(LinkError):
     """A parameter request was answered with an error status."""
 
     def __init__(self, node: int, param: int | str, status: ParamStatus) -> None:
-        super().__init__(f"node {node} parameter {param}: {status.name}")
+        text = PARAM_STATUS_TEXT.get(status, status.name)
+        super().__init__(f"node {node} parameter {param}: {text} ({status.name})")
         self.node = node
         self.param = param
         self.status = status
@@ -87,7 +134,7 @@ class NodeStatus:
     age_s: float = 0.0  #: how old the newest information is
 
     def summary(self) -> str:
-        faults = "none" if not self.faults else str(self.faults).split(".", 1)[-1]
+        faults = fault_names(int(self.faults))
         parts = [
             f"node {self.node}",
             f"state {self.state.name}",

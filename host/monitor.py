@@ -1,8 +1,9 @@
 """Live decoded view of the bus (``ringclimb monitor``).
 
-One line per frame: time since the first frame, identifier, message name, its signals with
-value-table names, and the E2E verdict of safety frames. When the last frame of a telemetry
-set (Centring, IkPose, IkLegs) arrives, a summary line of the whole set follows.
+One line per frame: time since the first frame, identifier, message name, its signals in
+the DBC's physical units (mm, s) with value-table names, and the E2E verdict of safety frames.
+When the last frame of a telemetry set (Centring, IkPose, IkLegs) arrives, a summary line of
+the whole set follows.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 from typing import TextIO
 
 import can
-from cantools.database.can import Database
+from cantools.database.can import Database, Message
 
 from ringclimb.host.canlink import bus_peer_closed
 from ringclimb.host.telemetry import CentringResult, IkLegs, IkPose, Telemetry, TelemetryDecoder
@@ -33,6 +34,17 @@ class MonitorOptions:
     hide_sim: bool = False  #: hide the simulation I/O range
     count: int | None = None  #: stop after this many frames
     duration_s: float | None = None  #: stop after this long
+
+
+def physical_text(msg: Message, data: bytes) -> str:
+    """``Name=value unit`` for every signal of a frame, in the DBC's physical units (value-table
+    names for enumerated signals), as cantools and other DBC tools show them."""
+    signals = msg.decode(data, decode_choices=True, scaling=True)
+    parts = []
+    for name, value in signals.items():
+        unit = msg.get_signal_by_name(name).unit
+        parts.append(f"{name}={value}" + (f" {unit}" if unit and unit != "count" else ""))
+    return " ".join(parts)
 
 
 def format_set(obj: Telemetry) -> str | None:
@@ -108,8 +120,7 @@ class Monitor:
                              f"{data.hex(' ').upper()}{tail}")
                 return lines
         try:
-            signals = dbmsg.decode(data, decode_choices=True, scaling=False)
-            text = " ".join(f"{k}={v}" for k, v in signals.items())
+            text = physical_text(dbmsg, data)
         except Exception as exc:  # undecodable payload: show it, never stop the monitor
             text = f"undecodable ({exc}) {data.hex(' ').upper()}"
         raw = f" [{data.hex(' ').upper()}]" if self.options.raw else ""

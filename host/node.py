@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import logging
-import os
 import signal
 import subprocess
 import sys
@@ -16,16 +15,16 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ringclimb.host import artifacts, cliargs
 from ringclimb.host.canlink import DEFAULT_CHANNEL, DEFAULT_HUB_HOST, DEFAULT_HUB_PORT
 
 log = logging.getLogger(__name__)
-ROOT = Path(__file__).resolve().parent.parent
 
 
-def firmware_path() -> Path:
-    """The firmware executable: ``$RINGCLIMB_FW`` or ``build/host/ringfw``."""
-    env = os.environ.get("RINGCLIMB_FW")
-    return Path(env) if env else ROOT / "build" / "host" / "ringfw"
+def firmware_path(explicit: Path | None = None) -> Path:
+    """The firmware executable: ``explicit`` (``--fw``), ``$RINGCLIMB_FW``, the installed
+    package's or the checkout's build (:mod:`ringclimb.host.artifacts`)."""
+    return artifacts.locate(artifacts.FIRMWARE, explicit)
 
 
 def node_command(fw: Path, node: int, bus_spec: str | None, console: str,
@@ -48,12 +47,14 @@ def bus_spec_from_args(args: argparse.Namespace) -> str | None:
 
 def start_nodes(args: argparse.Namespace) -> list[tuple[int, subprocess.Popen[str], str]]:
     """Start the requested nodes; returns (node, process, console path)."""
-    fw = firmware_path()
+    fw = firmware_path(getattr(args, "fw", None))
     if not fw.exists():
-        raise FileNotFoundError(f"{fw} not found: run `make firmware` first")
+        raise FileNotFoundError(f"{fw} not found: {artifacts.missing_hint(artifacts.FIRMWARE)}")
     nodes = (1, 2) if args.node == "both" else (int(args.node),)
     spec = bus_spec_from_args(args)
     started: list[tuple[int, subprocess.Popen[str], str]] = []
+    if args.params_dir:
+        args.params_dir.mkdir(parents=True, exist_ok=True)
     for n in nodes:
         params = args.params_dir / f"node{n}.params" if args.params_dir else None
         proc = subprocess.Popen(node_command(fw, n, spec, "pty", params, args.clock),
@@ -109,14 +110,19 @@ def register(sub: Any) -> None:
     p = sub.add_parser("node", help="start firmware nodes on a bus",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--node", choices=["1", "2", "both"], default="both",
-                   help="which ring controller(s) (default both)")
+                   help="which ring controller(s)")
     p.add_argument("--hub-host", default=DEFAULT_HUB_HOST, help="socketcand hub host")
-    p.add_argument("--hub-port", type=int, default=DEFAULT_HUB_PORT, help="socketcand hub port")
+    p.add_argument("--hub-port", type=cliargs.port_number, default=DEFAULT_HUB_PORT,
+                   help="socketcand hub port, 1-65535")
     p.add_argument("--bus", default=DEFAULT_CHANNEL, help="bus name on the hub")
     p.add_argument("--socketcan", metavar="IFACE", default=None,
                    help="use a SocketCAN interface (vcan0, can0) instead of the hub")
     p.add_argument("--no-bus", action="store_true", help="console only, no CAN")
-    p.add_argument("--params-dir", type=Path, default=None,
-                   help="keep each node's parameters in DIR/nodeN.params")
-    p.add_argument("--clock", choices=["wall", "sim"], default="wall")
+    p.add_argument("--params-dir", type=cliargs.writable_dir, default=None, metavar="DIR",
+                   help="keep each node's parameters in DIR/nodeN.params (default: in RAM)")
+    p.add_argument("--clock", choices=["wall", "sim"], default="wall",
+                   help="wall: a real-time node; sim: lock-step with a plant's SimTick")
+    p.add_argument("--fw", type=cliargs.existing_path, default=None, metavar="PATH",
+                   help="the firmware executable (default: $RINGCLIMB_FW, else the installed "
+                   "package's ringclimb/bin/ringfw, else build/host/ringfw)")
     p.set_defaults(func=run)

@@ -28,6 +28,7 @@ from ringclimb.protocol.db import (
     load_database,
     node_message,
     protocol_version,
+    raw_range,
 )
 from ringclimb.protocol.e2e import (
     CRC8_CHECK,
@@ -76,4 +77,5 @@ __all__ = [
     "protect",
     "protect_bytes",
     "protocol_version",
+    "raw_range",
 ]

@@ -13,7 +13,7 @@ from pathlib import Path
 from types import MappingProxyType
 
 import cantools
-from cantools.database.can import Database, Message
+from cantools.database.can import Database, Message, Signal
 
 DBC_PATH: Path = Path(__file__).resolve().parent / "ringclimb.dbc"
 
@@ -119,24 +119,38 @@ def protocol_version(db: Database | None = None) -> int:
     return int(attr.value) if attr is not None else 0
 
 
+def raw_range(sig: Signal) -> tuple[int, int]:
+    """The raw integer limits of a signal: its DBC [min|max] (physical) turned back through
+    factor and offset, else the limits of its bit width."""
+    if sig.is_signed:
+        lo, hi = -(1 << (sig.length - 1)), (1 << (sig.length - 1)) - 1
+    else:
+        lo, hi = 0, (1 << sig.length) - 1
+    conv = sig.conversion
+    if sig.minimum is not None:
+        lo = round(conv.numeric_scaled_to_raw(sig.minimum))
+    if sig.maximum is not None:
+        hi = round(conv.numeric_scaled_to_raw(sig.maximum))
+    return lo, hi
+
+
 def check_ranges(msg: Message, values: Mapping[str, int]) -> None:
-    """Raise ValueError for a value outside its signal's DBC [min|max].
+    """Raise ValueError for a raw value outside its signal's DBC [min|max].
 
     cantools skips the range check for values that are in a value table; the firmware's
     generated ``*_is_in_range()`` does not, so neither does this.
     """
     for name, value in values.items():
-        sig = msg.get_signal_by_name(name)
-        lo, hi = sig.minimum, sig.maximum
-        if (lo is not None and value < lo) or (hi is not None and value > hi):
-            raise ValueError(f"{msg.name}.{name} = {value} outside [{lo}, {hi}]")
+        lo, hi = raw_range(msg.get_signal_by_name(name))
+        if not lo <= value <= hi:
+            raise ValueError(f"{msg.name}.{name} = {value} outside [{lo}, {hi}] (raw)")
 
 
 def encode(msg_name: str, values: Mapping[str, int], db: Database | None = None) -> bytes:
     """Encode raw integer signal values, range-checked like the firmware checks them."""
     msg = (db or database()).get_message_by_name(msg_name)
     check_ranges(msg, values)
-    return bytes(msg.encode(dict(values), strict=True))
+    return bytes(msg.encode(dict(values), scaling=False, strict=True))
 
 
 def is_sim_id(frame_id: int) -> bool:

@@ -109,7 +109,7 @@ def protect(
     values["Crc"] = 0
     values["Counter"] = counter & E2E_COUNTER_MASK
     check_ranges(msg, values)
-    raw = msg.encode(values, strict=True)
+    raw = msg.encode(values, scaling=False, strict=True)
     return protect_bytes(info.data_id, raw, counter)
 
 

@@ -1,25 +1,37 @@
 """The ``ringclimb`` command line (``python -m ringclimb``).
 
-This is the one module that uses both the host library (:mod:`ringclimb.host`: the bus, the
-nodes, the consoles) and the harness (:mod:`ringclimb.hil`: the hub, ``sim``, ``soak``).
+This is the one module that uses both the host library (ringclimb.host: the bus, the nodes, the
+consoles) and the harness (ringclimb.hil: the hub, ``sim``, ``soak``).
 
 Subcommands are added by *registrars*: functions ``register(subparsers)`` that add one or more
-subparsers and set ``func`` (``func(args) -> int`` is the exit code). :data:`REGISTRARS` lists
-this module's; :data:`OPTIONAL_REGISTRARS` names ``module:function`` registrars that are used
-when their module exists (e.g. ``ringclimb.host.node:register`` for ``ringclimb node``), so other
-modules add subcommands without editing this file.
+subparsers and set ``func`` (``func(args) -> int`` is the exit code) and optionally ``validate``
+(``validate(args) -> str | None``: what is wrong with the arguments, checked before ``func``
+sends or starts anything). :data:`REGISTRARS` lists this module's; :data:`OPTIONAL_REGISTRARS`
+names ``module:function`` registrars that are used when their module exists (e.g.
+``ringclimb.host.node:register`` for ``ringclimb node``), so other modules add subcommands without
+editing this file. A registrar whose module needs an extra that is not installed (numpy for
+``sim``) gets, for each command of :data:`EXTRA_COMMANDS`, a command that says which extra to
+install.
 
-Exit codes: 0 success, 1 refused or failed (the node said no), 2 usage, 3 no answer / no bus.
+Every parser is a :class:`CliParser`: plain-text help with each option's default, an example
+per command (:data:`EXAMPLES`), and a usage error in one line (exit code 2).
+
+Exit codes: 0 success, 1 refused or failed (the node said no), 2 usage (nothing was sent),
+3 no answer / no bus.
 """
 
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
+import importlib.metadata
 import logging
+import re
 import sys
+import textwrap
 from collections.abc import Callable, Iterable, Sequence
-from typing import Any
+from typing import Any, NoReturn
 
 import can
 
@@ -31,10 +43,18 @@ from ringclimb.host.canlink import (
     CanLink,
     open_bus,
 )
-from ringclimb.host.link import CommandRefusedError, LinkError, LinkTimeoutError, ParamError
-from ringclimb.host.params import param_name
+from ringclimb.host.cliargs import non_negative_int, port_number, positive_float, positive_int
+from ringclimb.host.link import (
+    CLIMB_MAX_MM,
+    CommandRefusedError,
+    LinkError,
+    LinkTimeoutError,
+    ParamError,
+)
+from ringclimb.host.params import PARAM_IDS, param_name
 from ringclimb.protocol import NODES
 from ringclimb.protocol.enums import Command
+from ringclimb.protocol.params import param_table
 
 log = logging.getLogger(__name__)
 
@@ -47,9 +67,116 @@ OPTIONAL_REGISTRARS: tuple[str, ...] = (
     "ringclimb.host.node:register",
     "ringclimb.host.console:register",
     "ringclimb.host.seriallink:register",
+    "ringclimb.host.doctor:register",
     "ringclimb.hil.sim.simulation:register",
     "ringclimb.hil.sim.soak:register",
 )
+
+#: the commands an optional registrar adds, for when its module needs an extra that is missing
+EXTRA_COMMANDS: dict[str, tuple[tuple[str, str], ...]] = {
+    "ringclimb.hil.sim.simulation": (("sim", "run a scenario in the loop (plant + firmware "
+                                             "nodes)"),),
+    "ringclimb.hil.sim.soak": (("soak", "randomised climbs with random faults: the safety "
+                                        "soak"),),
+}
+
+#: an example for each command's help (``prog`` of its parser → command line)
+EXAMPLES: dict[str, str] = {
+    "ringclimb": "ringclimb status",
+    "ringclimb hub": "ringclimb hub --log hub.log",
+    "ringclimb monitor": "ringclimb monitor --hide-sim --duration 10",
+    "ringclimb status": "ringclimb status --node 1",
+    "ringclimb param": "ringclimb param get --node 1 step_um",
+    "ringclimb param get": "ringclimb param get --node 1 step_um",
+    "ringclimb param set": "ringclimb param set --node 1 step_um 25000",
+    "ringclimb param list": "ringclimb param list --node 2",
+    "ringclimb climb": "ringclimb climb 300",
+    "ringclimb descend": "ringclimb descend 300",
+    "ringclimb stop": "ringclimb stop",
+    "ringclimb home": "ringclimb home",
+    "ringclimb estop": "ringclimb estop",
+    "ringclimb resume": "ringclimb resume",
+    "ringclimb node": "ringclimb node --socketcan vcan0",
+    "ringclimb console": "ringclimb console /dev/pts/3",
+    "ringclimb doctor": "ringclimb doctor",
+    "ringclimb sim": "ringclimb sim straight_tube --height 300 --out build/sim",
+    "ringclimb soak": "ringclimb soak --runs 20 --seed 1",
+}
+
+
+# ---------------------------------------------------------------------- parsers
+_RE_ROLE = re.compile(r":[a-z]+(?::[a-z]+)?:`~?([^`<]+?)(?:\s*<[^>]*>)?`")
+_RE_LITERAL = re.compile(r"``([^`]+)``")
+_RE_TICKS = re.compile(r"`([^`]+)`")
+_RE_LONE_PERCENT = re.compile(r"(?<!%)%(?![(%])")
+
+
+def plain(text: str) -> str:
+    """Help text without reStructuredText markup: ``x`` and :role:`x` become x."""
+    text = _RE_ROLE.sub(r"\1", text)
+    text = _RE_LITERAL.sub(r"\1", text)
+    text = _RE_TICKS.sub(r"\1", text)
+    return text.replace("\\ ", "")
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """Plain text: paragraphs wrapped, indented blocks and lists kept as written; every option's
+    default in its help."""
+
+    def _format_text(self, text: str) -> str:
+        return super()._format_text(plain(text))
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        out = []
+        for para in re.split(r"\n\s*\n", text.strip("\n")):
+            lines = para.splitlines()
+            if any(line[:1].isspace() or line.lstrip()[:2] in ("* ", "- ", "| ", "==")
+                   for line in lines):
+                out.append("\n".join(indent + line for line in lines))
+            else:
+                out.append(textwrap.fill(" ".join(para.split()), width, initial_indent=indent,
+                                         subsequent_indent=indent, break_on_hyphens=False))
+        return "\n\n".join(out)
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = _RE_LONE_PERCENT.sub("%%", plain(action.help or ""))
+        default = action.default
+        if ("%(default)" in text or "default" in text or default is None or default is False
+                or default is True or default == argparse.SUPPRESS or default == []):
+            return text
+        if action.option_strings or action.nargs in (argparse.OPTIONAL, argparse.ZERO_OR_MORE):
+            text += " (default: %(default)s)"
+        return text
+
+
+class CliParser(argparse.ArgumentParser):
+    """A parser of the command line: plain-text help, usage errors in one line (exit 2)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs["formatter_class"] = HelpFormatter
+        super().__init__(*args, **kwargs)
+        self.register("action", "parsers", _SubParsers)
+
+    def error(self, message: str) -> NoReturn:
+        text = " ".join(message.split())
+        self.exit(2, f"{self.prog}: {text} (see {self.prog} --help)\n")
+
+
+class _SubParsers(argparse._SubParsersAction):  # type: ignore[type-arg]
+    """add_parser() that also passes ``help`` to the parser (its description if it has none)."""
+
+    def add_parser(self, name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        parser = super().add_parser(name, **kwargs)
+        if parser.description is None and kwargs.get("help"):
+            parser.description = kwargs["help"]
+        return parser
+
+
+def usage_error(args: argparse.Namespace, message: str) -> NoReturn:
+    """Exit 2 with ``message`` in the one-line form of a usage error."""
+    prog = getattr(args, "_prog", "ringclimb")
+    print(f"{prog}: {message} (see {prog} --help)", file=sys.stderr)
+    raise SystemExit(2)
 
 
 # ---------------------------------------------------------------------- bus arguments
@@ -66,10 +193,15 @@ def add_bus_arguments(parser: argparse.ArgumentParser) -> None:
         "bus", "python-can conventions: -i/-c or its config file / CAN_INTERFACE, CAN_CHANNEL; "
         f"nothing given = the local hub (socketcand {DEFAULT_HUB_HOST}:{DEFAULT_HUB_PORT}, "
         f"bus {DEFAULT_CHANNEL})")
-    g.add_argument("-i", "--interface", default=None, help="python-can interface")
-    g.add_argument("-c", "--channel", default=None, help="channel (socketcand: the bus name)")
-    g.add_argument("--host", default=None, help="hub host (implies -i socketcand)")
-    g.add_argument("--port", type=int, default=None, help="hub port (implies -i socketcand)")
+    g.add_argument("-i", "--interface", default=None,
+                   help="python-can interface (socketcand, socketcan, ...)")
+    g.add_argument("-c", "--channel", default=None,
+                   help=f"channel (socketcand: the bus name, {DEFAULT_CHANNEL} on the hub)")
+    g.add_argument("--host", default=None,
+                   help=f"hub host (implies -i socketcand; {DEFAULT_HUB_HOST} when not given)")
+    g.add_argument("--port", type=port_number, default=None,
+                   help=f"hub port, 1-65535 (implies -i socketcand; {DEFAULT_HUB_PORT} when not "
+                   "given)")
     g.add_argument("--bus-kwargs", nargs="+", type=_kv, default=[], metavar="KEY=VALUE",
                    help="more keyword arguments for can.Bus()")
 
@@ -85,8 +217,14 @@ def link_from_args(args: argparse.Namespace) -> CanLink:
 
 def _add_link_arguments(parser: argparse.ArgumentParser) -> None:
     add_bus_arguments(parser)
-    parser.add_argument("--timeout", type=float, default=1.0, help="seconds to wait for answers")
-    parser.add_argument("--retries", type=int, default=1, help="resends before giving up")
+    parser.add_argument("--timeout", type=positive_float("timeout"), default=1.0,
+                        help="seconds to wait for each answer")
+    parser.add_argument("--retries", type=non_negative_int("retries"), default=1,
+                        help="resends before giving up")
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
 
 
 def _with_link(func: Callable[[CanLink, argparse.Namespace], int]) -> Callable[
@@ -95,7 +233,7 @@ def _with_link(func: Callable[[CanLink, argparse.Namespace], int]) -> Callable[
         try:
             link = link_from_args(args)
         except (can.CanError, OSError, ValueError, TimeoutError) as exc:
-            print(f"ringclimb: cannot open the bus: {exc}", file=sys.stderr)
+            print(f"ringclimb: cannot open the bus: {_one_line(exc)}", file=sys.stderr)
             return EXIT_NO_ANSWER
         try:
             return func(link, args)
@@ -129,7 +267,7 @@ def _run_monitor(args: argparse.Namespace) -> int:
     try:
         bus = bus_from_args(args)
     except (can.CanError, OSError, ValueError, TimeoutError) as exc:
-        print(f"ringclimb: cannot open the bus: {exc}", file=sys.stderr)
+        print(f"ringclimb: cannot open the bus: {_one_line(exc)}", file=sys.stderr)
         return EXIT_NO_ANSWER
     opts = MonitorOptions(raw=args.raw, sets=not args.no_sets, only=tuple(args.only),
                           hide_sim=args.hide_sim, count=args.count, duration_s=args.duration)
@@ -157,8 +295,10 @@ def register_monitor(sub: Subparsers) -> None:
     p.add_argument("--only", action="append", default=[], metavar="PATTERN",
                    help="only messages whose name matches (fnmatch, repeatable)")
     p.add_argument("--hide-sim", action="store_true", help="hide simulation I/O (0x700-0x7EF)")
-    p.add_argument("--count", type=int, default=None, help="stop after N frames")
-    p.add_argument("--duration", type=float, default=None, help="stop after S seconds")
+    p.add_argument("--count", type=positive_int("count"), default=None,
+                   help="stop after N frames (default: run until Ctrl-C)")
+    p.add_argument("--duration", type=positive_float("duration"), default=None,
+                   help="stop after S seconds (default: run until Ctrl-C)")
     p.set_defaults(func=_run_monitor)
 
 
@@ -181,9 +321,12 @@ def _status(link: CanLink, args: argparse.Namespace) -> int:
 
 
 def register_status(sub: Subparsers) -> None:
-    p = sub.add_parser("status", help="node state, role, clamp, faults (from heartbeats)")
+    p = sub.add_parser("status", help="node state, role, clamp, faults (from heartbeats)",
+                       description="Each node's state, role, clamp and active faults (by name), "
+                       "from its heartbeats and status frames.")
     _add_link_arguments(p)
-    p.add_argument("--node", type=int, choices=NODES, default=None, help="default: both")
+    p.add_argument("--node", type=int, choices=NODES, default=None,
+                   help="the node to ask (default: both)")
     p.set_defaults(func=_with_link(_status))
 
 
@@ -200,19 +343,48 @@ def _param(link: CanLink, args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _param_names() -> str:
+    return ", ".join(PARAM_IDS)
+
+
+def _validate_param(args: argparse.Namespace) -> str | None:
+    """The parameter exists and a new value is within its range (checked before sending)."""
+    if args.param_cmd == "list":
+        return None
+    name = str(args.name)
+    table = {p.name: p for p in param_table()}
+    by_id = {p.id: p for p in param_table()}
+    pdef = table.get(name)
+    if pdef is None and name.isdigit():
+        pdef = by_id.get(int(name))
+    if pdef is None:
+        close = difflib.get_close_matches(name, list(table), n=3)
+        hint = f"did you mean {', '.join(close)}?" if close else f"known: {_param_names()}"
+        return f"unknown parameter {name!r} ({hint})"
+    if args.param_cmd == "set" and not pdef.min <= args.value <= pdef.max:
+        unit = f" {pdef.unit}" if pdef.unit else ""
+        return (f"{pdef.name} = {args.value} is out of range: {pdef.min}..{pdef.max}{unit}")
+    return None
+
+
 def register_param(sub: Subparsers) -> None:
-    p = sub.add_parser("param", help="get, set or list node parameters over CAN")
-    psub = p.add_subparsers(dest="param_cmd", required=True)
+    p = sub.add_parser("param", help="get, set or list node parameters over CAN",
+                       description="Read or write a node's parameters over CAN (a write is "
+                       "accepted only while the robot is idle with both rings clamped). "
+                       f"Parameters: {_param_names()}.")
+    psub = p.add_subparsers(dest="param_cmd", required=True, metavar="ACTION")
     for name, helptext in (("get", "read a parameter"), ("set", "write a parameter"),
                            ("list", "every parameter of a node")):
         q = psub.add_parser(name, help=helptext)
         _add_link_arguments(q)
-        q.add_argument("--node", type=int, choices=NODES, default=1, help="default: 1")
+        q.add_argument("--node", type=int, choices=NODES, default=1, help="the node to ask")
         if name != "list":
             q.add_argument("name", help="parameter name (or numeric id)")
         if name == "set":
-            q.add_argument("value", type=int, help="new value (integer, in the name's unit)")
-        q.set_defaults(func=_with_link(_param))
+            q.add_argument("value", type=int,
+                           help="new value (an integer in the unit the name ends in; its range "
+                           "is checked before sending)")
+        q.set_defaults(func=_with_link(_param), validate=_validate_param)
 
 
 # ---------------------------------------------------------------------- motion commands
@@ -230,23 +402,45 @@ def _motion(link: CanLink, args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _validate_motion(args: argparse.Namespace) -> str | None:
+    mm = getattr(args, "mm", None)
+    if mm is not None and mm > CLIMB_MAX_MM:
+        return f"distance must be 1..{CLIMB_MAX_MM} mm, not {mm}"
+    return None
+
+
+MOTION: tuple[tuple[Command, str, str, bool, int | None], ...] = (
+    (Command.CLIMB, "climb MM millimetres",
+     "Climb MM millimetres (the gait master, node 1, runs the climb; the command returns once "
+     "the node has accepted it, `ringclimb status` follows it).", True, 1),
+    (Command.DESCEND, "descend MM millimetres",
+     "Descend MM millimetres (node 1 runs the gait).", True, 1),
+    (Command.STOP, "stop moving",
+     "Stop at the end of the current interval with both rings clamped (every node unless "
+     "--node).", False, None),
+    (Command.HOME, "return to the start",
+     "Return to the start by replaying the stored clamped poses, without sensors (node 1).",
+     False, 1),
+    (Command.ESTOP, "emergency stop",
+     "Emergency stop: the legs stop at once, the clamps close; every node unless --node. "
+     "`ringclimb resume` leaves it.", False, None),
+    (Command.RESUME, "leave STOPPED, ESTOP or a fault",
+     "Leave STOPPED, ESTOP or a fault state and clear the faults (every node unless --node).",
+     False, None),
+)
+
+
 def register_motion(sub: Subparsers) -> None:
-    specs: tuple[tuple[Command, str, bool, int | None], ...] = (
-        (Command.CLIMB, "climb MM millimetres", True, 1),
-        (Command.DESCEND, "descend MM millimetres", True, 1),
-        (Command.STOP, "stop moving (all nodes unless --node)", False, None),
-        (Command.HOME, "return to the start by replaying the clamped poses", False, 1),
-        (Command.ESTOP, "emergency stop (all nodes unless --node)", False, None),
-        (Command.RESUME, "leave STOPPED/ESTOP (all nodes unless --node)", False, None),
-    )
-    for cmd, helptext, takes_mm, default_node in specs:
-        p = sub.add_parser(cmd.name.lower(), help=helptext)
+    for cmd, helptext, description, takes_mm, default_node in MOTION:
+        p = sub.add_parser(cmd.name.lower(), help=helptext, description=description)
         _add_link_arguments(p)
         if takes_mm:
-            p.add_argument("mm", type=int, help="distance in mm (> 0)")
+            p.add_argument("mm", type=positive_int("distance"),
+                           help=f"distance in mm, 1..{CLIMB_MAX_MM}")
         p.add_argument("--node", type=int, choices=NODES, default=default_node,
-                       help=f"default: {'all' if default_node is None else default_node}")
-        p.set_defaults(func=_with_link(_motion), command=cmd)
+                       help="the node to send it to (default: "
+                       f"{'every node' if default_node is None else default_node})")
+        p.set_defaults(func=_with_link(_motion), command=cmd, validate=_validate_motion)
 
 
 REGISTRARS: tuple[Registrar, ...] = (
@@ -258,6 +452,36 @@ REGISTRARS: tuple[Registrar, ...] = (
 )
 
 
+def _extra_of(module: str) -> str | None:
+    """The extra of this package that brings the top-level ``module`` (numpy → sim)."""
+    try:
+        requires = importlib.metadata.requires("ringclimb") or []
+    except importlib.metadata.PackageNotFoundError:
+        requires = []
+    for req in requires:
+        m = re.match(r"\s*([A-Za-z0-9_.\-]+).*;\s*extra\s*==\s*['\"]([^'\"]+)['\"]", req)
+        if m and m.group(1).lower().replace("-", "_") == module.lower():
+            return m.group(2)
+    return "sim" if module in ("numpy", "matplotlib", "tqdm") else None
+
+
+def needs_extra_registrar(commands: tuple[tuple[str, str], ...], extra: str,
+                          missing: str) -> Registrar:
+    """A registrar of commands that only say which extra to install (exit 2)."""
+    def run(_args: argparse.Namespace) -> int:
+        print(f"ringclimb {_args.subcommand} needs the [{extra}] extra ({missing} is not "
+              f"installed): pip install 'ringclimb[{extra}]'", file=sys.stderr)
+        return EXIT_USAGE
+
+    def register(sub: Subparsers) -> None:
+        for name, helptext in commands:
+            p = sub.add_parser(name, help=f"{helptext} (needs the [{extra}] extra)",
+                               add_help=False, prefix_chars="\0")
+            p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+            p.set_defaults(func=run)
+    return register
+
+
 def _optional_registrars(names: Iterable[str]) -> list[Registrar]:
     found: list[Registrar] = []
     for spec in names:
@@ -267,29 +491,68 @@ def _optional_registrars(names: Iterable[str]) -> list[Registrar]:
         except ModuleNotFoundError as exc:
             if exc.name == module_name:
                 continue
-            raise
+            top = (exc.name or "").split(".")[0]
+            extra = _extra_of(top)
+            if top == "ringclimb" or extra is None or module_name not in EXTRA_COMMANDS:
+                raise
+            found.append(needs_extra_registrar(EXTRA_COMMANDS[module_name], extra, top))
+            continue
         register = getattr(module, func_name, None)
         if callable(register):
             found.append(register)
     return found
 
 
+def _subparsers(parser: argparse.ArgumentParser) -> list[argparse.ArgumentParser]:
+    out = []
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for child in dict.fromkeys(action.choices.values()):
+                out += [child, *_subparsers(child)]
+    return out
+
+
+def _finish(parser: argparse.ArgumentParser) -> None:
+    """Every command: its example in the help, its prog for messages."""
+    for p in [parser, *_subparsers(parser)]:
+        example = EXAMPLES.get(p.prog)
+        if example and not p.epilog:
+            p.epilog = f"example:\n  {example}"
+        p.set_defaults(_prog=p.prog)
+
+
 def build_parser(registrars: Iterable[Registrar] | None = None) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ringclimb",
-                                     description="Drive and inspect the ringclimb robot.")
-    parser.add_argument("-v", "--verbose", action="count", default=0, help="more logging")
+    parser = CliParser(prog="ringclimb",
+                       description="Drive and inspect the ringclimb robot (CAN, the nodes' "
+                       "consoles), run the virtual bus, the firmware nodes and the simulator. "
+                       "`ringclimb COMMAND --help` explains each command.")
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="more logging (-vv: debug)")
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="subcommand", required=True, metavar="COMMAND")
     if registrars is None:
         registrars = [*REGISTRARS, *_optional_registrars(OPTIONAL_REGISTRARS)]
     for register in registrars:
         register(sub)
+    _finish(parser)
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+def parse(argv: Sequence[str] | None = None,
+          parser: argparse.ArgumentParser | None = None) -> argparse.Namespace:
+    """Parse and check the arguments (SystemExit 2 with a one-line message when they are bad,
+    before anything is sent or started)."""
+    parser = parser or build_parser()
     args = parser.parse_args(argv)
+    validate: Callable[[argparse.Namespace], str | None] | None = getattr(args, "validate", None)
+    problem = validate(args) if validate is not None else None
+    if problem:
+        usage_error(args, problem)
+    return args
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parse(argv)
     if args.subcommand != "hub":  # the hub sets up its own logging
         level = logging.WARNING - 10 * min(args.verbose, 2)
         logging.basicConfig(level=level, format="%(name)s: %(message)s")

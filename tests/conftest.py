@@ -87,7 +87,7 @@ def _clamp_inputs(bus: can.BusABC, closed: dict[int, bool]) -> None:
     for n, shut in closed.items():
         msg = db.get_message_by_name(f"SimClampIn_N{n}")
         data = msg.encode({"PadContact": 7 if shut else 0, "ClosedSw": int(shut),
-                           "OpenSw": int(not shut), "TickLow": 0})
+                           "OpenSw": int(not shut), "TickLow": 0}, scaling=False)
         bus.send(can.Message(arbitration_id=msg.frame_id, data=data, is_extended_id=False))
         want[db.get_message_by_name(f"ClampState_N{n}").frame_id] = (
             ClampState.CLOSED_CONFIRMED if shut else ClampState.OPEN)
@@ -97,7 +97,8 @@ def _clamp_inputs(bus: can.BusABC, closed: dict[int, bool]) -> None:
         assert time.monotonic() < deadline, f"no ClampState confirms {closed}"
         m = bus.recv(0.2)
         if m is not None and m.arbitration_id in want:
-            state = db.decode_message(m.arbitration_id, bytes(m.data), decode_choices=False)
+            state = db.decode_message(m.arbitration_id, bytes(m.data), decode_choices=False,
+                                      scaling=False)
             if state["State"] == want[m.arbitration_id]:
                 seen[m.arbitration_id] += 1
     time.sleep(0.05)  # the other node has read the last one too

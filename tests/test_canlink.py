@@ -79,7 +79,7 @@ class FakeNode:
         if "Crc" in [s.name for s in msg.signals]:
             data = self._tx.protect(name, signals)
         else:
-            data = msg.encode(signals, strict=True)
+            data = msg.encode(signals, strict=True, scaling=False)
         self.bus.send(can.Message(arbitration_id=msg.frame_id, data=data, is_extended_id=False))
 
     def heartbeat(self) -> None:
@@ -127,7 +127,8 @@ class FakeNode:
             self.rejected += 1
             return
         self._last_valid_cmd = now
-        v = self.db.get_message_by_name("HostCommand").decode(data, decode_choices=False)
+        v = self.db.get_message_by_name("HostCommand").decode(data, decode_choices=False,
+                                                               scaling=False)
         if v["Target"] not in (self.node, 15):
             return
         seq, cmd, arg = int(v["Seq"]), Command(v["Command"]), int(v["Arg"])
@@ -174,7 +175,8 @@ class FakeNode:
         return AckResult.UNKNOWN_COMMAND
 
     def _param(self, data: bytes) -> None:
-        v = self.db.get_message_by_name("ParamRequest").decode(data, decode_choices=False)
+        v = self.db.get_message_by_name("ParamRequest").decode(data, decode_choices=False,
+                                                                scaling=False)
         if v["Target"] != self.node:
             return
         op, pid, value = ParamOp(v["Op"]), int(v["ParamId"]), int(v["Value"])
@@ -273,7 +275,7 @@ def test_broadcast_stop_reaches_both(rig: Rig) -> None:
 
 
 def test_bad_argument_is_refused(rig: Rig) -> None:
-    with pytest.raises(CommandRefusedError, match="BAD_ARG"):
+    with pytest.raises(CommandRefusedError, match="distance must be 1..20000 mm"):
         rig.link.climb(0)
     with pytest.raises(ValueError):
         rig.link.command(1, "fly")
@@ -356,7 +358,7 @@ def _centring_frames(node: int, interval: int, values: list[int]) -> list[bytes]
     msg = database().get_message_by_name(f"Centring_N{node}")
     names = ["Dx_q8", "Dy_q8", "Radius_q8", "Us1_um", "Us2_um", "Us3_um"]
     return [msg.encode({"Interval": interval, "Index": i, names[i]: values[i], "FitStatus": 0,
-                        "Method": 1, "Valid": 7, "Used": 7}) for i in range(6)]
+                        "Method": 1, "Valid": 7, "Used": 7}, scaling=False) for i in range(6)]
 
 
 def test_telemetry_sets_are_assembled(rig: Rig) -> None:
@@ -391,7 +393,7 @@ def test_decoder_ik_sets() -> None:
     for i, name in enumerate(sorted(names, key=lambda n: pose.get_signal_by_name(n)
                                     .multiplexer_ids[0])):
         data = pose.encode({"Interval": 3, "Index": i, name: values[i], "Verdict": 0,
-                            "Frame": 1})
+                            "Frame": 1}, scaling=False)
         out += dec.decode(pose.frame_id, data)
     assert len(out) == 1 and isinstance(out[0], IkPose)
     assert out[0].pos_um == (-6, -5, -4) and out[0].rot_q30 == tuple(range(-3, 6))
@@ -401,7 +403,8 @@ def test_decoder_ik_sets() -> None:
     for i in range(6):
         res += dec.decode(legs.frame_id, legs.encode({"Interval": 9, "Index": i,
                                                       f"Leg{i + 1}_q8": 1000 * i,
-                                                      "Verdict": 2, "LimitMask": 4}))
+                                                      "Verdict": 2, "LimitMask": 4},
+                                                     scaling=False))
     assert isinstance(res[0], IkLegs) and res[0].legs_q8 == tuple(1000 * i for i in range(6))
     with pytest.raises(KeyError):
         dec.decode(0x3FF, bytes(8))
@@ -501,7 +504,7 @@ def test_monitor_decodes(rig: Rig) -> None:
             raw.send(can.Message(arbitration_id=0x101, data=data, is_extended_id=False))
         good = protect_bytes(0x31, database().get_message_by_name("ClampState_N1").encode({
             "Crc": 0, "Counter": 0, "State": 3, "PadContact": 7, "ClosedSw": 1, "OpenSw": 0,
-            "Release": 0, "ReqSeq": 0, "TimeInState_ms": 5}), 0)
+            "Release": 0, "ReqSeq": 0, "TimeInState_ms": 5}, scaling=False), 0)
         raw.send(can.Message(arbitration_id=0x031, data=good, is_extended_id=False))
         raw.send(can.Message(arbitration_id=0x031, data=good, is_extended_id=False))
         raw.send(can.Message(arbitration_id=0x3AB, data=b"\x01\x02", is_extended_id=False))
@@ -552,7 +555,8 @@ def test_heartbeat_type() -> None:
     dec = TelemetryDecoder()
     msg = database().get_message_by_name("Heartbeat_N2")
     data = msg.encode({"State": 8, "Role": 2, "Free": 1, "SimClock": 1, "Clamp": 5,
-                       "Faults": 0x401, "Uptime_s": 9, "RejectedLow": 3, "IntervalLow": 200})
+                       "Faults": 0x401, "Uptime_s": 9, "RejectedLow": 3, "IntervalLow": 200},
+                      scaling=False)
     (hb,) = dec.decode(msg.frame_id, data)
     assert isinstance(hb, Heartbeat)
     assert hb.state is NodeState.ESTOP and hb.clamp is ClampState.FAULT and hb.free

@@ -116,8 +116,7 @@ def test_status_param_and_motion_from_the_cli(
     while "node 1, state FAULT" not in (out := setup.cli("status")).stdout:
         assert time.monotonic() < deadline, out.stdout
         time.sleep(0.2)
-    # faults 4 = CLAMP
-    assert "faults 4," in out.stdout, out.stdout
+    assert "faults CLAMP," in out.stdout, out.stdout
     out = setup.cli("resume")
     assert out.returncode == 0, out.stderr
     out = setup.cli("stop")

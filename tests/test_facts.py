@@ -123,7 +123,7 @@ def test_fault_codes_have_names() -> None:
         for value, name in ((int(k), str(v)) for k, v in choices.items()):
             assert FaultCode[name] == value and FaultCode(value).name == name
             values = {"Node": node, "Active": 1, "Code": value, "Count": 1, "Detail": 0}
-            data = msg.encode(values, strict=True)
+            data = msg.encode(values, strict=True, scaling=False)
             (report,) = decoder.decode(msg.frame_id, bytes(data))
             assert isinstance(report, FaultReport) and report.code is FaultCode[name]
     assert {c.name for c in FaultCode} == {str(v) for v in choices.values()}

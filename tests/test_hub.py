@@ -381,7 +381,7 @@ def test_candump_log_and_cantools_decode(tmp_path: Path) -> None:
     db = database()
     hb = db.get_message_by_name("Heartbeat_N1")
     data = hb.encode({"State": 1, "Role": 1, "Free": 0, "SimClock": 1, "Clamp": 3, "Faults": 0,
-                      "Uptime_s": 12, "RejectedLow": 0, "IntervalLow": 4})
+                      "Uptime_s": 12, "RejectedLow": 0, "IntervalLow": 4}, scaling=False)
     with Hub(HubConfig(port=0, log_path=log)) as h:
         a = pc_bus(h.port)
         a.send(can.Message(arbitration_id=hb.frame_id, data=data, is_extended_id=False))

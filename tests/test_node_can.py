@@ -96,7 +96,8 @@ def test_heartbeats_decode_with_the_dbc(rig: Rig) -> None:
     while len(seen) < 2 and time.monotonic() < deadline:
         msg = rig.raw.recv(0.5)
         if msg is not None and msg.arbitration_id in (0x81, 0x82):
-            seen[msg.arbitration_id] = db.decode_message(msg.arbitration_id, msg.data)
+            seen[msg.arbitration_id] = db.decode_message(msg.arbitration_id, msg.data,
+                                                          scaling=False)
     assert set(seen) == {0x81, 0x82}
     assert str(seen[0x81]["Role"]) == "GAIT_MASTER" and str(seen[0x82]["Role"]) == "FOLLOWER"
     assert str(seen[0x81]["State"]) == "IDLE"
@@ -285,7 +286,8 @@ def test_sim_clock_answers_each_tick(ringfw: Path) -> None:
         heartbeats = 0
         for tick in range(1, 21):
             send_raw(
-                raw, tick_msg.frame_id, tick_msg.encode({"Tick": tick, "Time_us": tick * 20_000})
+                raw, tick_msg.frame_id, tick_msg.encode({"Tick": tick, "Time_us": tick * 20_000},
+                                                          scaling=False)
             )
             deadline = time.monotonic() + 2
             got: set[int] = set()
@@ -295,7 +297,7 @@ def test_sim_clock_answers_each_tick(ringfw: Path) -> None:
                     continue
                 if msg.arbitration_id in (0x7E1, 0x7E2):
                     n = msg.arbitration_id - 0x7E0
-                    d = db.decode_message(msg.arbitration_id, msg.data)
+                    d = db.decode_message(msg.arbitration_id, msg.data, scaling=False)
                     if d["Tick"] == tick:
                         done[n].append(tick)
                         got.add(n)

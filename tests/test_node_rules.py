@@ -116,7 +116,8 @@ class Node:
         raise TimeoutError(f"no SimStepDone for tick {self.tick}")
 
     def decode(self, msg: can.Message) -> dict[str, Any]:
-        return dict(self.db.decode_message(msg.arbitration_id, msg.data, decode_choices=False))
+        return dict(self.db.decode_message(msg.arbitration_id, msg.data, decode_choices=False,
+                                           scaling=False))
 
     def pick(self, frames: list[can.Message], name: str) -> list[dict[str, Any]]:
         fid = self.db.get_message_by_name(name).frame_id

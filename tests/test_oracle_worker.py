@@ -35,7 +35,7 @@ def _centring_frames(n: int, rng: np.random.Generator) -> list[tuple[int, bytes,
                    5: "Us3_um"}[index]
             data = msg.encode({"Interval": k & 0xFF, "Index": index, sig: v,
                                "FitStatus": int(FitStatus.OK), "Method": int(method),
-                               "Valid": 7, "Used": 7})
+                               "Valid": 7, "Used": 7}, scaling=False)
             out.append((msg.frame_id, bytes(data), 0.02 * (k + 1)))
     return out
 

@@ -6,7 +6,7 @@ import random
 
 import can
 import pytest
-from cantools.database.can import Message
+from cantools.database.can import Message, Signal
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -24,6 +24,7 @@ from ringclimb.protocol import (
     e2e_table,
     protect,
     protect_bytes,
+    raw_range,
 )
 from ringclimb.protocol.enums import SIGNAL_ENUMS
 
@@ -37,10 +38,8 @@ PER_NODE = ("Heartbeat", "Status", "Centring", "ClampRequest", "ClampState", "Co
             "SimClampIn")
 
 
-def _signal_range(sig: object) -> tuple[int, int]:
-    lo = sig.minimum if sig.minimum is not None else 0  # type: ignore[attr-defined]
-    hi = sig.maximum if sig.maximum is not None else 0  # type: ignore[attr-defined]
-    return int(lo), int(hi)
+def _signal_range(sig: Signal) -> tuple[int, int]:
+    return raw_range(sig)
 
 
 def _random_values(msg: Message, rng: random.Random) -> dict[str, int]:
@@ -73,11 +72,45 @@ def test_dbc_loads_strict_and_is_integer_only() -> None:
         assert 1 <= msg.length <= 8
         assert msg.comment, msg.name
         for sig in msg.signals:
-            assert sig.scale == 1 and sig.offset == 0, (msg.name, sig.name)
+            assert sig.offset == 0, (msg.name, sig.name)
             assert not sig.is_float
             assert sig.byte_order == "little_endian"
             assert sig.minimum is not None and sig.maximum is not None
             assert sig.comment, (msg.name, sig.name)
+
+
+#: the raw unit a signal's name ends in → (factor, physical unit) of its DBC definition
+RAW_UNITS = {"_um": (1e-3, "mm"), "_q8": (1 / 256_000, "mm"), "_10um": (1e-2, "mm"),
+             "_q30": (2.0**-30, ""), "_ms": (1e-3, "s"), "_us": (1e-6, "s"), "_s": (1, "s")}
+
+
+def test_signals_are_in_physical_units_with_the_raw_unit_in_their_name() -> None:
+    """DBC tools show millimetres and seconds; the name keeps the firmware's integer unit."""
+    for msg in database().messages:
+        for sig in msg.signals:
+            suffix = next((s for s in RAW_UNITS if sig.name.endswith(s)), None)
+            factor, unit = RAW_UNITS[suffix] if suffix else (1, sig.unit or "")
+            assert sig.scale == factor and (sig.unit or "") == unit, (msg.name, sig.name)
+            if suffix is None:
+                assert (sig.unit or "") in ("", "count", "mm"), (msg.name, sig.name)
+            lo, hi = raw_range(sig)
+            width = (1 << sig.length) - 1
+            assert (-width - 1) // 2 <= lo <= hi <= width, (msg.name, sig.name)
+
+
+def test_raw_and_physical_values_are_the_same_frame() -> None:
+    db = database()
+    legs = db.get_message_by_name("SimLegPos123_N1")
+    raw = {"Leg1Pos_10um": 45_123, "Leg2Pos_10um": 38_000, "Leg3Pos_10um": 58_000,
+           "TickLow": 7, "EndStop": 0, "DriveFault": 0}
+    data = legs.encode(raw, scaling=False)
+    phys = legs.decode(data)
+    assert phys["Leg1Pos_10um"] == pytest.approx(451.23)
+    assert legs.decode(data, scaling=False) == raw
+    centring = db.get_message_by_name("Centring_N1")
+    data = centring.encode({"Interval": 1, "Index": 0, "Dx_q8": -256_000, "FitStatus": 0,
+                            "Method": 0, "Valid": 7, "Used": 7}, scaling=False)
+    assert centring.decode(data)["Dx_q8"] == -1.0  # mm
 
 
 def test_sim_range_and_senders() -> None:
@@ -137,16 +170,17 @@ def test_every_message_round_trips() -> None:
     for msg in db.messages:
         for _ in range(50):
             values = _random_values(msg, rng)
-            data = msg.encode(values, strict=True)
+            data = msg.encode(values, strict=True, scaling=False)
             assert len(data) == msg.length
-            decoded = msg.decode(data, decode_choices=False)
+            decoded = msg.decode(data, decode_choices=False, scaling=False)
             assert {k: int(v) for k, v in decoded.items()} == values, msg.name
 
 
 def test_out_of_range_is_refused_on_encode() -> None:
     msg = database().get_message_by_name("HostCommand")
     with pytest.raises(Exception, match="Command"):
-        msg.encode({"Crc": 0, "Counter": 0, "Target": 1, "Command": 99, "Seq": 0, "Arg": 0})
+        msg.encode({"Crc": 0, "Counter": 0, "Target": 1, "Command": 99, "Seq": 0, "Arg": 0},
+                   scaling=False)
 
 
 def test_crc8_autosar_check_value() -> None:

@@ -232,7 +232,8 @@ def test_generated_pack_matches_cantools(clib: ctypes.CDLL) -> None:
         buf = _buf(b"")
         assert clib.t_pack_host_command(buf, target, command, seq, arg, counter) == 0
         expect = protect_bytes(0x10, msg.encode({"Crc": 0, "Counter": counter, "Target": target,
-                                                "Command": command, "Seq": seq, "Arg": arg}),
+                                                "Command": command, "Seq": seq, "Arg": arg},
+                                               scaling=False),
                                counter)
         assert bytes(buf[:8]) == expect
     buf = _buf(b"")
@@ -247,7 +248,7 @@ def test_generated_unpack_multiplexed(clib: ctypes.CDLL) -> None:
         index = rng.randrange(6)
         value = rng.randint(-(2**31), 2**31 - 1)
         data = msg.encode({"Interval": 1, "Index": index, names[index]: value, "FitStatus": 0,
-                           "Method": 1, "Valid": 7, "Used": 5})
+                           "Method": 1, "Valid": 7, "Used": 5}, scaling=False)
         out = ctypes.c_int32()
         idx = ctypes.c_uint8()
         assert clib.t_unpack_centring_n2(_buf(data), 8, ctypes.byref(out), ctypes.byref(idx)) == 0

@@ -9,7 +9,7 @@ import pytest
 
 from ringclimb.hil.sim.simcodec import Codec, FastE2EReceiver, FastTelemetryDecoder, crc8_autosar
 from ringclimb.host.telemetry import TelemetryDecoder
-from ringclimb.protocol.db import database
+from ringclimb.protocol.db import database, raw_range
 from ringclimb.protocol.e2e import CRC8_CHECK, E2EReceiver, E2ESender, Verdict
 
 DB = database()
@@ -53,12 +53,13 @@ def test_encode_matches_cantools_and_refuses_out_of_range_values() -> None:
             for s in msg.signals:
                 if s.is_multiplexer or (s.multiplexer_ids and sel not in s.multiplexer_ids):
                     continue
-                values[s.name] = rnd.randint(int(s.minimum), int(s.maximum))
-            assert c.encode(msg.name, values) == msg.encode(values, strict=True), msg.name
+                values[s.name] = rnd.randint(*raw_range(s))
+            assert c.encode(msg.name, values) == msg.encode(values, strict=True,
+                                                            scaling=False), msg.name
     sig = DB.get_message_by_name("SimLegPos123_N1")
     ok = {"Leg1Pos_10um": 1, "Leg2Pos_10um": 2, "Leg3Pos_10um": 3, "TickLow": 4, "EndStop": 0,
           "DriveFault": 0}
-    assert c.encode(sig.name, ok) == sig.encode(ok)
+    assert c.encode(sig.name, ok) == sig.encode(ok, scaling=False)
     with pytest.raises(ValueError, match="Leg2Pos_10um = 65536 outside 0..65535"):
         c.encode(sig.name, ok | {"Leg2Pos_10um": 65536})
     with pytest.raises(ValueError, match="EndStop = -1"):
@@ -75,7 +76,7 @@ def test_packer_gives_the_payload_and_the_errors_of_encode() -> None:
         rnd.shuffle(names)
         pack = c.by_name[msg.name].packer(*names)
         for _ in range(20):
-            values = {s.name: rnd.randint(int(s.minimum), int(s.maximum)) for s in msg.signals}
+            values = {s.name: rnd.randint(*raw_range(s)) for s in msg.signals}
             assert pack(*(values[n] for n in names)) == c.encode(msg.name, values), msg.name
     legs = c.by_name["SimLegPos123_N1"].packer("Leg1Pos_10um", "Leg2Pos_10um", "Leg3Pos_10um",
                                                "TickLow", "EndStop", "DriveFault")
@@ -96,7 +97,7 @@ def test_crc8_and_e2e_receiver_give_the_reference_verdicts() -> None:
     for _ in range(3000):
         name = rnd.choice(names)
         msg = DB.get_message_by_name(name)
-        payload = {s.name: rnd.randint(int(s.minimum), int(s.maximum)) for s in msg.signals
+        payload = {s.name: rnd.randint(*raw_range(s)) for s in msg.signals
                    if s.name not in ("Crc", "Counter")}
         data = bytearray(sender.protect(name, payload))
         fate = rnd.random()
@@ -129,7 +130,7 @@ def test_telemetry_decoder_gives_the_same_objects() -> None:
         for name, size in sets.items():
             msg = DB.get_message_by_name(name)
             mux = next(s for s in msg.signals if s.is_multiplexer)
-            common = {s.name: rnd.randint(int(s.minimum), int(s.maximum)) for s in msg.signals
+            common = {s.name: rnd.randint(*raw_range(s)) for s in msg.signals
                       if not s.multiplexer_ids and not s.is_multiplexer}
             common["Interval"] = interval
             for index in range(size):
@@ -139,8 +140,9 @@ def test_telemetry_decoder_gives_the_same_objects() -> None:
                         values[s.name] = rnd.randint(-(1 << 30), 1 << 30)
                 frames.append((msg.frame_id, c.encode(name, values)))
         hb = DB.get_message_by_name("Heartbeat_N1")
-        frames.append((hb.frame_id, hb.encode({s.name: rnd.randint(int(s.minimum), int(
-            s.maximum)) if s.name not in ("State", "Role", "Clamp") else 1 for s in hb.signals})))
+        frames.append((hb.frame_id, hb.encode(
+            {s.name: rnd.randint(*raw_range(s)) if s.name not in ("State", "Role", "Clamp") else 1
+             for s in hb.signals}, scaling=False)))
     objs = 0
     for fid, data in frames:
         want = ref.decode(fid, data, 1.5)

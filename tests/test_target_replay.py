@@ -125,9 +125,9 @@ def test_a_corrupted_input_frame_changes_the_output(
     inputs = rp.node_inputs(ticks, 2)
     frames = list(inputs[k])
     i = max(j for j, f in enumerate(frames) if f.id == ULTRASONIC_N2)
-    sig = msg.decode(frames[i].data, decode_choices=False)
+    sig = msg.decode(frames[i].data, decode_choices=False, scaling=False)
     sig["Us1_um"] += 5000
-    frames[i] = rp.Frame(ULTRASONIC_N2, msg.encode(sig))
+    frames[i] = rp.Frame(ULTRASONIC_N2, msg.encode(sig, scaling=False))
     inputs[k] = frames
     run = rp.run_replay(2, ticks, inputs=inputs, image=build_dir / "replay.elf")
     m = rp.compare(ticks, run)

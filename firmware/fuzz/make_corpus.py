@@ -14,7 +14,7 @@ from __future__ import annotations
 import struct
 from pathlib import Path
 
-from ringclimb.protocol.db import database, e2e_table
+from ringclimb.protocol.db import database, e2e_table, raw_range
 from ringclimb.protocol.e2e import protect
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -171,7 +171,7 @@ def node_seeds() -> dict[str, bytes]:
     # every DBC message once, valid values, as raw frames (E2E ones protected, counter 1)
     every = b""
     for msg in db.messages:
-        values = {sig.name: int(sig.minimum or 0) for sig in msg.signals}
+        values = {sig.name: raw_range(sig)[0] for sig in msg.signals}
         if msg.frame_id in table:
             values.pop("Crc")
             values.pop("Counter")
@@ -180,7 +180,7 @@ def node_seeds() -> dict[str, bytes]:
             every += raw(msg.frame_id, protect(msg.name, values, counter=1))
         else:
             if msg.is_multiplexed():  # the signals of multiplexer value 0 only
-                values = {sig.name: int(sig.minimum or 0) for sig in msg.signals
+                values = {sig.name: raw_range(sig)[0] for sig in msg.signals
                           if sig.multiplexer_ids is None or 0 in sig.multiplexer_ids}
             every += raw(msg.frame_id, bytes(msg.encode(values, strict=True, scaling=False)))
     assert len(protected_order) == 11

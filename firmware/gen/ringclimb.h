@@ -973,8 +973,8 @@ struct ringclimb_clamp_state_n1_t {
     /**
      * Time since the last state change, saturates at 65535.
      *
-     * Range: 0..65535 (0..65535 ms)
-     * Scale: 1
+     * Range: 0..65535 (0..65.535 s)
+     * Scale: 0.001
      * Offset: 0
      */
     uint16_t time_in_state_ms;
@@ -1063,8 +1063,8 @@ struct ringclimb_clamp_state_n2_t {
     /**
      * Time since the last state change, saturates at 65535.
      *
-     * Range: 0..65535 (0..65535 ms)
-     * Scale: 1
+     * Range: 0..65535 (0..65.535 s)
+     * Scale: 0.001
      * Offset: 0
      */
     uint16_t time_in_state_ms;
@@ -1801,8 +1801,8 @@ struct ringclimb_progress_n1_t {
     /**
      * Distance travelled along the path since home, positive up (ring A centre).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t travel_um;
@@ -1810,8 +1810,8 @@ struct ringclimb_progress_n1_t {
     /**
      * Target travel of the current climb/descend command.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t target_um;
@@ -1846,8 +1846,8 @@ struct ringclimb_centring_n1_t {
     /**
      * Structure centre x in the ring frame.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t dx_q8;
@@ -1855,8 +1855,8 @@ struct ringclimb_centring_n1_t {
     /**
      * Structure centre y in the ring frame.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t dy_q8;
@@ -1864,8 +1864,8 @@ struct ringclimb_centring_n1_t {
     /**
      * Fitted structure radius.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t radius_q8;
@@ -1873,8 +1873,8 @@ struct ringclimb_centring_n1_t {
     /**
      * Reading of sensor 1 used.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t us1_um;
@@ -1882,8 +1882,8 @@ struct ringclimb_centring_n1_t {
     /**
      * Reading of sensor 2 used.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t us2_um;
@@ -1891,8 +1891,8 @@ struct ringclimb_centring_n1_t {
     /**
      * Reading of sensor 3 used.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t us3_um;
@@ -1963,8 +1963,8 @@ struct ringclimb_centring_n2_t {
     /**
      * Structure centre x in the ring frame.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t dx_q8;
@@ -1972,8 +1972,8 @@ struct ringclimb_centring_n2_t {
     /**
      * Structure centre y in the ring frame.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t dy_q8;
@@ -1981,8 +1981,8 @@ struct ringclimb_centring_n2_t {
     /**
      * Fitted structure radius.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t radius_q8;
@@ -1990,8 +1990,8 @@ struct ringclimb_centring_n2_t {
     /**
      * Reading of sensor 1 used.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t us1_um;
@@ -1999,8 +1999,8 @@ struct ringclimb_centring_n2_t {
     /**
      * Reading of sensor 2 used.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t us2_um;
@@ -2008,8 +2008,8 @@ struct ringclimb_centring_n2_t {
     /**
      * Reading of sensor 3 used.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t us3_um;
@@ -2080,8 +2080,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Position x of the pose fed to IK.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t pos_x_um;
@@ -2089,8 +2089,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Position y.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t pos_y_um;
@@ -2098,8 +2098,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Position z.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t pos_z_um;
@@ -2107,8 +2107,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 1 column 1 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r11_q30;
@@ -2116,8 +2116,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 1 column 2 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r12_q30;
@@ -2125,8 +2125,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 1 column 3 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r13_q30;
@@ -2134,8 +2134,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 2 column 1 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r21_q30;
@@ -2143,8 +2143,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 2 column 2 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r22_q30;
@@ -2152,8 +2152,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 2 column 3 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r23_q30;
@@ -2161,8 +2161,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 3 column 1 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r31_q30;
@@ -2170,8 +2170,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 3 column 2 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r32_q30;
@@ -2179,8 +2179,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Rotation matrix entry row 3 column 3 (1.0 = 2^30).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 Q30)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2..2.0 -)
+     * Scale: 9.313225746154785e-10
      * Offset: 0
      */
     int32_t r33_q30;
@@ -2188,8 +2188,8 @@ struct ringclimb_ik_pose_n1_t {
     /**
      * Step length (Delta) of this interval.
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-2147483.648..2147483.647 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     int32_t step_um;
@@ -2242,8 +2242,8 @@ struct ringclimb_ik_legs_n1_t {
     /**
      * Commanded length of leg 1 (joint centre to joint centre).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t leg1_q8;
@@ -2251,8 +2251,8 @@ struct ringclimb_ik_legs_n1_t {
     /**
      * Commanded length of leg 2 (joint centre to joint centre).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t leg2_q8;
@@ -2260,8 +2260,8 @@ struct ringclimb_ik_legs_n1_t {
     /**
      * Commanded length of leg 3 (joint centre to joint centre).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t leg3_q8;
@@ -2269,8 +2269,8 @@ struct ringclimb_ik_legs_n1_t {
     /**
      * Commanded length of leg 4 (joint centre to joint centre).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t leg4_q8;
@@ -2278,8 +2278,8 @@ struct ringclimb_ik_legs_n1_t {
     /**
      * Commanded length of leg 5 (joint centre to joint centre).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t leg5_q8;
@@ -2287,8 +2287,8 @@ struct ringclimb_ik_legs_n1_t {
     /**
      * Commanded length of leg 6 (joint centre to joint centre).
      *
-     * Range: -2147483648..2147483647 (-2147483648..2147483647 um/256)
-     * Scale: 1
+     * Range: -2147483648..2147483647 (-8388.608..8388.608 mm)
+     * Scale: 3.90625e-06
      * Offset: 0
      */
     int32_t leg6_q8;
@@ -2350,8 +2350,8 @@ struct ringclimb_sim_leg_set123_n1_t {
     /**
      * Setpoint of leg 1 (length joint to joint).
      *
-     * Range: 38000..58000 (38000..58000 10um)
-     * Scale: 1
+     * Range: 38000..58000 (380..580 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg1_set_10um;
@@ -2359,8 +2359,8 @@ struct ringclimb_sim_leg_set123_n1_t {
     /**
      * Setpoint of leg 2 (length joint to joint).
      *
-     * Range: 38000..58000 (38000..58000 10um)
-     * Scale: 1
+     * Range: 38000..58000 (380..580 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg2_set_10um;
@@ -2368,8 +2368,8 @@ struct ringclimb_sim_leg_set123_n1_t {
     /**
      * Setpoint of leg 3 (length joint to joint).
      *
-     * Range: 38000..58000 (38000..58000 10um)
-     * Scale: 1
+     * Range: 38000..58000 (380..580 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg3_set_10um;
@@ -2413,8 +2413,8 @@ struct ringclimb_sim_leg_set456_n1_t {
     /**
      * Setpoint of leg 4 (length joint to joint).
      *
-     * Range: 38000..58000 (38000..58000 10um)
-     * Scale: 1
+     * Range: 38000..58000 (380..580 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg4_set_10um;
@@ -2422,8 +2422,8 @@ struct ringclimb_sim_leg_set456_n1_t {
     /**
      * Setpoint of leg 5 (length joint to joint).
      *
-     * Range: 38000..58000 (38000..58000 10um)
-     * Scale: 1
+     * Range: 38000..58000 (380..580 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg5_set_10um;
@@ -2431,8 +2431,8 @@ struct ringclimb_sim_leg_set456_n1_t {
     /**
      * Setpoint of leg 6 (length joint to joint).
      *
-     * Range: 38000..58000 (38000..58000 10um)
-     * Scale: 1
+     * Range: 38000..58000 (380..580 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg6_set_10um;
@@ -2521,8 +2521,8 @@ struct ringclimb_sim_leg_pos123_n1_t {
     /**
      * Measured length of leg 1.
      *
-     * Range: 0..65535 (0..65535 10um)
-     * Scale: 1
+     * Range: 0..65535 (0..655.35 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg1_pos_10um;
@@ -2530,8 +2530,8 @@ struct ringclimb_sim_leg_pos123_n1_t {
     /**
      * Measured length of leg 2.
      *
-     * Range: 0..65535 (0..65535 10um)
-     * Scale: 1
+     * Range: 0..65535 (0..655.35 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg2_pos_10um;
@@ -2539,8 +2539,8 @@ struct ringclimb_sim_leg_pos123_n1_t {
     /**
      * Measured length of leg 3.
      *
-     * Range: 0..65535 (0..65535 10um)
-     * Scale: 1
+     * Range: 0..65535 (0..655.35 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg3_pos_10um;
@@ -2584,8 +2584,8 @@ struct ringclimb_sim_leg_pos456_n1_t {
     /**
      * Measured length of leg 4.
      *
-     * Range: 0..65535 (0..65535 10um)
-     * Scale: 1
+     * Range: 0..65535 (0..655.35 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg4_pos_10um;
@@ -2593,8 +2593,8 @@ struct ringclimb_sim_leg_pos456_n1_t {
     /**
      * Measured length of leg 5.
      *
-     * Range: 0..65535 (0..65535 10um)
-     * Scale: 1
+     * Range: 0..65535 (0..655.35 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg5_pos_10um;
@@ -2602,8 +2602,8 @@ struct ringclimb_sim_leg_pos456_n1_t {
     /**
      * Measured length of leg 6.
      *
-     * Range: 0..65535 (0..65535 10um)
-     * Scale: 1
+     * Range: 0..65535 (0..655.35 mm)
+     * Scale: 0.01
      * Offset: 0
      */
     uint16_t leg6_pos_10um;
@@ -2737,8 +2737,8 @@ struct ringclimb_sim_ultrasonic_n1_t {
     /**
      * Sensor 1 (90 deg) range reading.
      *
-     * Range: 0..1048575 (0..1048575 um)
-     * Scale: 1
+     * Range: 0..1048575 (0..1048.575 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     uint32_t us1_um;
@@ -2746,8 +2746,8 @@ struct ringclimb_sim_ultrasonic_n1_t {
     /**
      * Sensor 2 (210 deg) range reading.
      *
-     * Range: 0..1048575 (0..1048575 um)
-     * Scale: 1
+     * Range: 0..1048575 (0..1048.575 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     uint32_t us2_um;
@@ -2755,8 +2755,8 @@ struct ringclimb_sim_ultrasonic_n1_t {
     /**
      * Sensor 3 (330 deg) range reading.
      *
-     * Range: 0..1048575 (0..1048575 um)
-     * Scale: 1
+     * Range: 0..1048575 (0..1048.575 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     uint32_t us3_um;
@@ -2800,8 +2800,8 @@ struct ringclimb_sim_ultrasonic_n2_t {
     /**
      * Sensor 1 (90 deg) range reading.
      *
-     * Range: 0..1048575 (0..1048575 um)
-     * Scale: 1
+     * Range: 0..1048575 (0..1048.575 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     uint32_t us1_um;
@@ -2809,8 +2809,8 @@ struct ringclimb_sim_ultrasonic_n2_t {
     /**
      * Sensor 2 (210 deg) range reading.
      *
-     * Range: 0..1048575 (0..1048575 um)
-     * Scale: 1
+     * Range: 0..1048575 (0..1048.575 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     uint32_t us2_um;
@@ -2818,8 +2818,8 @@ struct ringclimb_sim_ultrasonic_n2_t {
     /**
      * Sensor 3 (330 deg) range reading.
      *
-     * Range: 0..1048575 (0..1048575 um)
-     * Scale: 1
+     * Range: 0..1048575 (0..1048.575 mm)
+     * Scale: 0.001
      * Offset: 0
      */
     uint32_t us3_um;
@@ -2872,8 +2872,8 @@ struct ringclimb_sim_tick_t {
     /**
      * Simulated time at this tick, low 32 bits (wraps after 71.6 min).
      *
-     * Range: 0..4294967295 (0..4294967295 us)
-     * Scale: 1
+     * Range: 0..4294967295 (0..4294.9673 s)
+     * Scale: 1e-06
      * Offset: 0
      */
     uint32_t time_us;

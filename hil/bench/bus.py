@@ -267,7 +267,8 @@ def firmware_figures(port: int, requests: int = 4000, window: int = 16) -> dict[
         while len(rtts) < requests:
             while len(sent_at) < window and seq < requests + window:
                 s8 = seq & 0xFF
-                data = req.encode({"Target": 1, "Op": 0, "Seq": s8, "ParamId": 4, "Value": 0})
+                data = req.encode({"Target": 1, "Op": 0, "Seq": s8, "ParamId": 4, "Value": 0},
+                                  scaling=False)
                 sent_at[s8] = time.perf_counter_ns()
                 bus.send(can.Message(arbitration_id=req.frame_id, data=data,
                                      is_extended_id=False))

@@ -8,12 +8,13 @@ else ``build/host/libringcore.so`` under the project root.  Struct layouts mirro
 from __future__ import annotations
 
 import ctypes as ct
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
+
+from ringclimb.host import artifacts
 
 ROOT = Path(__file__).resolve().parents[2]
 Q30 = float(1 << 30)
@@ -83,8 +84,8 @@ class FitOutT(ct.Structure):
 
 
 def library_path() -> Path:
-    env = os.environ.get("RINGCLIMB_CORE")
-    return Path(env) if env else ROOT / "build" / "host" / "libringcore.so"
+    """``$RINGCLIMB_CORE``, the installed package's, or the checkout's build."""
+    return artifacts.locate(artifacts.CORE_LIB)
 
 
 @dataclass(frozen=True)

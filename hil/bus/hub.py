@@ -65,6 +65,7 @@ from types import FrameType
 from typing import IO
 
 from ringclimb.hil.bus import socketcand as sc
+from ringclimb.host import cliargs
 
 log = logging.getLogger(__name__)
 
@@ -546,6 +547,10 @@ class Hub:
             bus = self._buses.get(name)
             if bus is None:
                 bus = self._buses[name] = _Bus(name=name)
+            others = sorted(b.name for b in self._buses.values() if b.members > 0)
+            if bus.members == 0 and others:
+                log.warning("client %s opened bus %r, which no other client uses (in use: %s):"
+                            " a wrong bus name?", client.addr, name, ", ".join(others))
             bus.members += 1
             client.bus = bus
             client.state = _OPEN
@@ -683,12 +688,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The hub's options (shared by ``ringclimb hub`` and ``python -m ringclimb.hil.bus.hub``)."""
     parser.add_argument("--host", default=DEFAULT_HOST,
                         help="address to listen on (default %(default)s, loopback only)")
-    parser.add_argument("--port", type=int, default=DEFAULT_PORT,
-                        help="TCP port (default %(default)s; 0 = any free port)")
-    parser.add_argument("--log", type=Path, default=None, metavar="FILE",
+    parser.add_argument("--port", type=cliargs.port_or_any, default=DEFAULT_PORT,
+                        help="TCP port, 1-65535 (default %(default)s; 0 = any free port)")
+    parser.add_argument("--log", type=cliargs.writable_file, default=None, metavar="FILE",
                         help="append every frame to FILE in candump log format")
-    parser.add_argument("--bitrate", type=int, default=None, metavar="BPS",
-                        help="deliver no faster than a classic CAN bus of BPS bit/s")
+    parser.add_argument("--bitrate", type=cliargs.int_range("bitrate", 1000, 10_000_000),
+                        default=None, metavar="BPS",
+                        help="deliver no faster than a classic CAN bus of BPS bit/s "
+                        "(1000-10000000)")
     parser.add_argument("-v", "--verbose", action="count", default=0,
                         help="more logging (-v info, -vv debug)")
 

@@ -23,7 +23,6 @@ from __future__ import annotations
 import ctypes as ct
 import functools
 import logging
-import os
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ringclimb.hil.plant.structures import LocalTube, PalmTrunk, Structure
+from ringclimb.host import artifacts
 
 FloatArray = NDArray[np.float64]
 log = logging.getLogger(__name__)
@@ -46,8 +46,8 @@ _D = ct.c_double
 
 
 def library_path() -> Path:
-    env = os.environ.get("RINGCLIMB_PLANT_LIB")
-    return Path(env) if env else ROOT / "build" / "host" / "libplantgeo.so"
+    """``$RINGCLIMB_PLANT_LIB``, the installed package's, or the checkout's build."""
+    return artifacts.locate(artifacts.PLANT_LIB)
 
 
 def _addr(a: np.ndarray) -> int:
@@ -451,7 +451,8 @@ def native_path(lib: Any) -> str:
 def _load(path: str) -> Native | None:
     p = Path(path)
     if not p.exists():
-        log.info("%s not built: the plant runs its Python reference (make firmware)", p)
+        log.warning("%s: the plant runs its Python reference, several times slower",
+                    artifacts.missing_hint(artifacts.PLANT_LIB))
         return None
     try:
         return Native(p)

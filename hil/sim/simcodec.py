@@ -4,8 +4,9 @@ cantools' ``encode``/``decode`` cost 10–40 µs per frame (signal objects, rang
 handling); the lock-step runner handles ~18 frames per 20 ms tick, so they alone would use up its
 budget. :class:`Codec` reads the same DBC once and packs/unpacks raw integer signals with shifts
 and masks on one little-endian integer per frame. It covers what the sim frames and the telemetry
-use: little-endian integer signals with scale 1 and offset 0, and simple multiplexing (one
-multiplexer signal); any other message is handed to cantools unchanged. Encoding checks every
+use: little-endian integer signals, raw (the DBC's factor and offset, the physical units, are
+left to the tools that display them), and simple multiplexing (one multiplexer signal); any other
+message is handed to cantools unchanged. Encoding checks every
 value against its DBC range and raises ``ValueError`` as cantools' strict encoding does (tests
 cross-check both codecs on random frames of every message).
 
@@ -29,6 +30,7 @@ from ringclimb.protocol.db import (
     E2E_CRC_BYTE,
     database,
     e2e_table,
+    raw_range,
 )
 from ringclimb.protocol.e2e import CounterChecker, E2EReceiver, Verdict
 
@@ -46,7 +48,7 @@ class _Sig:
 
 def _plain(msg: Message) -> bool:
     for s in msg.signals:
-        if s.byte_order != "little_endian" or s.is_float or s.scale != 1 or s.offset != 0:
+        if s.byte_order != "little_endian" or s.is_float:
             return False
         if s.multiplexer_ids is not None and len(s.multiplexer_ids) == 0:
             return False
@@ -67,10 +69,7 @@ class MessageCodec:
         self.length = msg.length
         sigs = []
         for s in msg.signals:
-            lo = int(s.minimum) if s.minimum is not None else (
-                -(1 << (s.length - 1)) if s.is_signed else 0)
-            hi = int(s.maximum) if s.maximum is not None else (
-                (1 << (s.length - 1)) - 1 if s.is_signed else (1 << s.length) - 1)
+            lo, hi = raw_range(s)
             sigs.append(_Sig(s.name, s.start, (1 << s.length) - 1,
                              (1 << (s.length - 1)) if s.is_signed else 0, lo, hi,
                              tuple(s.multiplexer_ids) if s.multiplexer_ids else None))
@@ -220,7 +219,7 @@ class Codec:
     def encode(self, name: str, values: dict[str, int]) -> bytes:
         c = self.by_name.get(name)
         if c is None:
-            return bytes(self.db.get_message_by_name(name).encode(values))
+            return bytes(self.db.get_message_by_name(name).encode(values, scaling=False))
         return c.encode(values)
 
 

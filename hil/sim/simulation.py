@@ -40,6 +40,7 @@ from ringclimb.hil.sim.scenario import (
     load_scenario,
 )
 from ringclimb.hil.sim.simcodec import FastTelemetryDecoder
+from ringclimb.host import artifacts, cliargs
 from ringclimb.host.params import PARAM_IDS
 from ringclimb.host.seriallink import SerialLink
 from ringclimb.host.telemetry import CommandAck, FaultReport, Heartbeat, ParamReply, split_name
@@ -62,9 +63,9 @@ def e2e_protected_ids(db: Any) -> frozenset[int]:
 DEFAULT_SCENARIO = "palm_trunk"
 
 
-def firmware_path() -> Path:
-    env = os.environ.get("RINGCLIMB_FW")
-    return Path(env) if env else ROOT / "build" / "host" / "ringfw"
+def firmware_path(explicit: Path | None = None) -> Path:
+    """``explicit`` (``--fw``), ``$RINGCLIMB_FW``, the installed package's, or the checkout's."""
+    return artifacts.locate(artifacts.FIRMWARE, explicit)
 
 
 def firmware_params(sc: Scenario) -> dict[str, int]:
@@ -148,8 +149,10 @@ class Simulation:
     oracles."""
 
     def __init__(self, scenario: Scenario, out: Path | None, realtime: bool = False,
-                 progress: bool = True, auto_resume: bool = False, colocate: bool = True) -> None:
+                 progress: bool = True, auto_resume: bool = False, colocate: bool = True,
+                 firmware: Path | None = None) -> None:
         self.sc = scenario
+        self.firmware = firmware  #: the ringfw to run (None: firmware_path()'s search)
         #: run the runner and both nodes on one CPU and the oracle process on the others
         #: (:func:`placement`); off: wherever the scheduler puts them
         self.colocate = colocate
@@ -167,9 +170,9 @@ class Simulation:
         self.resumes = 0
 
     def run(self) -> SimResult:
-        fw = firmware_path()
+        fw = firmware_path(self.firmware)
         if not fw.exists():
-            raise FileNotFoundError(f"{fw} not found: run `make firmware` first")
+            raise FileNotFoundError(f"{fw} not found: {artifacts.missing_hint(artifacts.FIRMWARE)}")
         params = firmware_params(self.sc)
         t_wall0 = time.perf_counter()
         # the oracle sets are checked in batches by a second process (hil.sim.oracle_worker),
@@ -304,7 +307,7 @@ class Simulation:
             for node in (1, 2):
                 ls.queue_host_frame(req.frame_id, req.encode({
                     "Target": node, "Op": 1, "Seq": (2 * k + node) & 0xFF,
-                    "ParamId": PARAM_IDS[name], "Value": value}))
+                    "ParamId": PARAM_IDS[name], "Value": value}, scaling=False))
         sender = E2ESender(db)
         serial_link: SerialLink | None = None
         queue = list(sc.commands)
@@ -491,7 +494,7 @@ class Simulation:
         for k, (name, value) in enumerate(params.items()):
             ls.queue_host_frame(req.frame_id, req.encode({
                 "Target": n, "Op": 1, "Seq": (100 + k) & 0xFF,
-                "ParamId": PARAM_IDS[name], "Value": value}))
+                "ParamId": PARAM_IDS[name], "Value": value}, scaling=False))
         log.info("t=%.2f s: node %d started again", ls.time_s, n)
 
     def _report(self, ls: LockStep, plant: Any, oracles: Oracles,
@@ -669,9 +672,14 @@ def run(args: argparse.Namespace) -> int:
         print(f"ringclimb sim: {exc}", file=sys.stderr)
         return 2
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     try:
-        result = Simulation(sc, out, realtime=args.realtime, colocate=not args.no_pin).run()
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        print(f"ringclimb sim: cannot create {out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    try:
+        result = Simulation(sc, out, realtime=args.realtime, colocate=not args.no_pin,
+                            firmware=args.fw).run()
     except (OSError, TimeoutError, ConnectionError) as exc:
         print(f"ringclimb sim: {exc}", file=sys.stderr)
         return 3
@@ -687,10 +695,15 @@ def register(sub: Any) -> None:
     p.add_argument("scenario", nargs="?", default=None,
                    help=f"scenario file or name (default {DEFAULT_SCENARIO}; "
                    f"shipped: {', '.join(list_scenarios())})")
-    p.add_argument("--out", default="build/sim", help="output folder (default build/sim)")
-    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
-    p.add_argument("--height", type=float, default=None,
-                   help="cap every climb/descend at this many mm (quick runs)")
+    p.add_argument("--out", type=cliargs.writable_dir, default=Path("build/sim"),
+                   help="output folder (created if needed)")
+    p.add_argument("--seed", type=cliargs.non_negative_int("seed"), default=None,
+                   help="override the scenario's seed")
+    p.add_argument("--height", type=cliargs.positive_float("height cap"), default=None,
+                   help="cap every climb/descend at this many mm, > 0 (quick runs)")
+    p.add_argument("--fw", type=cliargs.existing_path, default=None, metavar="PATH",
+                   help="the firmware executable to run (default: $RINGCLIMB_FW, else the "
+                   "installed package's ringclimb/bin/ringfw, else build/host/ringfw)")
     p.add_argument("--realtime", action="store_true",
                    help="run at wall-clock speed and print the consoles' pty paths")
     p.add_argument("--no-pin", action="store_true",

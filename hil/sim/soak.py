@@ -31,6 +31,7 @@ from typing import Any
 from ringclimb.hil.sim.faults import FAULT_KINDS, Fault
 from ringclimb.hil.sim.scenario import Scenario, load_scenario
 from ringclimb.hil.sim.simulation import Simulation
+from ringclimb.host import cliargs
 
 log = logging.getLogger(__name__)
 
@@ -129,9 +130,6 @@ def soak(runs: int, seed: int, progress: bool = True) -> tuple[dict[str, Any], l
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.runs < 1:
-        print("ringclimb soak: --runs must be at least 1", file=sys.stderr)
-        return 2
     totals, rows = soak(args.runs, args.seed, progress=not args.quiet)
     text = json.dumps(totals, indent=2)
     print(text)
@@ -147,9 +145,12 @@ def run(args: argparse.Namespace) -> int:
 def register(sub: Any) -> None:
     p = sub.add_parser("soak", help="randomised climbs with random faults: the safety soak",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--runs", type=int, default=20, help="number of runs (default 20)")
-    p.add_argument("--seed", type=int, default=1, help="seed of the draw (default 1)")
-    p.add_argument("--out", default=None, help="folder for soak.json and soak_runs.json")
+    p.add_argument("--runs", type=cliargs.positive_int("runs"), default=20,
+                   help="number of runs")
+    p.add_argument("--seed", type=cliargs.non_negative_int("seed"), default=1,
+                   help="seed of the draw")
+    p.add_argument("--out", type=cliargs.writable_dir, default=None,
+                   help="folder for soak.json and soak_runs.json (default: print only)")
     p.add_argument("--quiet", action="store_true", help="no per-run progress lines")
     p.set_defaults(func=run)
 

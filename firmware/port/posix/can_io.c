@@ -19,6 +19,7 @@
 #include <linux/can/raw.h>
 
 #define RECONNECT_MS 200u
+#define UNREACHABLE_WARN_MS 5000u /* how often a node says that its bus stays unreachable */
 
 int can_io_parse(can_io_t *io, const char *spec, char *err, unsigned errlen)
 {
@@ -86,6 +87,7 @@ static int can_io_connect_socketcand(can_io_t *io)
     hints.ai_socktype = SOCK_STREAM;
     snprintf(port, sizeof port, "%d", io->port);
     if (getaddrinfo(io->host, port, &hints, &res) != 0 || res == NULL) {
+        errno = EHOSTUNREACH; /* reported as such: the host name does not resolve */
         return -1;
     }
     int fd = socket(res->ai_family, res->ai_socktype, res->ai_protocol);
@@ -163,9 +165,20 @@ int can_io_service(can_io_t *io, uint64_t now_ms)
     io->fd = io->kind == CAN_IO_SOCKETCAND ? can_io_connect_socketcand(io)
                                            : can_io_connect_socketcan(io);
     if (io->fd < 0) {
+        if (now_ms >= io->warn_at_ms) {
+            if (io->kind == CAN_IO_SOCKETCAND) {
+                fprintf(stderr, "ringfw: bus unreachable: socketcand %s:%d (%s), still trying\n",
+                        io->host, io->port, strerror(errno));
+            } else {
+                fprintf(stderr, "ringfw: bus unreachable: SocketCAN interface %s (%s), still trying\n",
+                        io->bus, strerror(errno));
+            }
+            io->warn_at_ms = now_ms + UNREACHABLE_WARN_MS;
+        }
         io->retry_at_ms = now_ms + RECONNECT_MS;
         return -1;
     }
+    io->warn_at_ms = 0;
     io->reconnects++;
     io->ready = io->kind == CAN_IO_SOCKETCAN;
     io->stage = 0;

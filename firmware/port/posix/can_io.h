@@ -27,6 +27,7 @@ typedef struct {
     int stage;       /* socketcand handshake stage */
     sc_scanner_t scan;
     uint64_t retry_at_ms;
+    uint64_t warn_at_ms; /* the next "unreachable" warning while the bus stays down */
     uint32_t reconnects;
     uint32_t malformed; /* elements from the server we could not parse */
     uint32_t dropped_tx; /* frames not sent because the bus was down */

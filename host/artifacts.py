@@ -51,10 +51,14 @@ def candidates(art: Artifact) -> list[Path]:
 
 
 def locate(art: Artifact, explicit: Path | None = None) -> Path:
-    """The path of ``art``: ``explicit`` when given, else the first candidate that exists, else
-    the first candidate (so that the error names the place it was expected)."""
+    """The path of ``art``: ``explicit`` when given, else its variable when set, else the first
+    place that has it, else the package's place (so that the error names where it was
+    expected)."""
     if explicit is not None:
         return explicit
+    env = os.environ.get(art.env)
+    if env:
+        return Path(env)
     found = candidates(art)
     return next((p for p in found if p.exists()), found[0])
 

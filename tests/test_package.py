@@ -4,9 +4,11 @@
 from __future__ import annotations
 
 import os
-import shutil
+import stat
 import subprocess
 import sys
+import sysconfig
+import tarfile
 import zipfile
 from importlib.metadata import version
 from pathlib import Path
@@ -42,21 +44,33 @@ def _source_modules() -> set[str]:
 
 
 @pytest.mark.wheel
-def test_the_wheel_holds_one_package_with_every_module_and_its_data(tmp_path: Path) -> None:
-    src = tmp_path / "src"
-    src.mkdir()
-    shutil.copy2(ROOT / "pyproject.toml", src)
-    for folder in PARTS.values():
-        shutil.copytree(ROOT / folder, src / folder,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+def test_the_sdist_builds_a_platform_wheel_with_the_compiled_parts(tmp_path: Path) -> None:
+    """sdist → wheel, as ``pip install ringclimb-*.tar.gz`` does: the sdist carries the C sources
+    and the Makefile, the wheel one package with every module, its data, the firmware and both
+    libraries (built by the Makefile's rules), tagged for the platform."""
+    code = ("import sys; from setuptools import build_meta; "
+            "print(build_meta.build_sdist(sys.argv[1]))")
+    proc = subprocess.run([sys.executable, "-c", code, str(tmp_path)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=300, env=_child_env(),
+                          check=False)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    sdist = tmp_path / proc.stdout.strip().splitlines()[-1]
+    with tarfile.open(sdist) as tar:
+        tar.extractall(tmp_path / "src", filter="data")
+    (src,) = (tmp_path / "src").iterdir()
+    for needed in ("Makefile", "mk/plant.mk", "firmware/src/rc_node.c", "firmware/gen/ringclimb.c",
+                   "firmware/port/posix/main.c", "hil/plant/native/plantstep.c", "setup.py"):
+        assert (src / needed).is_file(), needed
     out = tmp_path / "wheel"
     proc = subprocess.run(
         [sys.executable, "-m", "pip", "wheel", str(src), "--no-deps", "--no-build-isolation",
          "--quiet", "-w", str(out)],
-        capture_output=True, text=True, timeout=300, env=_child_env(), check=False)
+        capture_output=True, text=True, timeout=600, env=_child_env(), check=False)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     (wheel,) = out.glob("ringclimb-*.whl")
-    names = set(zipfile.ZipFile(wheel).namelist())
+    assert wheel.name.endswith(f"-py3-none-{sysconfig.get_platform().replace('-', '_')}.whl")
+    zf = zipfile.ZipFile(wheel)
+    names = set(zf.namelist())
     top = {n.split("/", 1)[0] for n in names if ".dist-info/" not in n}
     assert top == {"ringclimb"}
     missing = _source_modules() - names
@@ -65,9 +79,17 @@ def test_the_wheel_holds_one_package_with_every_module_and_its_data(tmp_path: Pa
     scenarios = {f"ringclimb/hil/scenarios/{p.name}"
                  for p in (ROOT / "hil" / "scenarios").glob("*.toml")}
     assert scenarios and scenarios <= names
+    for name in ("ringfw", "libringcore.so", "libplantgeo.so"):
+        info = zf.getinfo(f"ringclimb/bin/{name}")
+        assert info.file_size > 10_000 and (info.external_attr >> 16) & stat.S_IXUSR, name
     entry_points = next(n for n in names if n.endswith(".dist-info/entry_points.txt"))
-    text = zipfile.ZipFile(wheel).read(entry_points).decode()
-    assert "ringclimb = ringclimb.cli:main" in text
+    assert "ringclimb = ringclimb.cli:main" in zf.read(entry_points).decode()
+    metadata = zf.read(next(n for n in names if n.endswith(".dist-info/METADATA"))).decode()
+    requires = [ln.split(": ", 1)[1] for ln in metadata.splitlines()
+                if ln.startswith("Requires-Dist: ")]
+    base = {r.split(">")[0].split("=")[0].strip() for r in requires if "extra ==" not in r}
+    assert base == {"pyserial", "python-can", "cantools", "crc"}
+    assert any(r.startswith("numpy") and 'extra == "sim"' in r for r in requires)
 
 
 def test_python_m_ringclimb_is_the_command_line() -> None:

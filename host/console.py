@@ -17,7 +17,7 @@ import serial
 
 from ringclimb.host import cliargs
 from ringclimb.host.link import LinkError, LinkTimeoutError
-from ringclimb.host.seriallink import strip_crc, with_crc
+from ringclimb.host.seriallink import skip_echo, strip_crc, with_crc
 
 
 def _readline(port: serial.SerialBase, timeout: float) -> str:
@@ -31,7 +31,7 @@ def _readline(port: serial.SerialBase, timeout: float) -> str:
 def exchange(port: serial.SerialBase, line: str, crc: bool, timeout: float) -> str:
     port.reset_input_buffer()
     port.write((with_crc(line) if crc else line).encode("ascii", errors="replace") + b"\r")
-    reply = _readline(port, timeout)
+    reply = _readline(port, timeout) if crc else skip_echo(lambda: _readline(port, timeout), line)
     return strip_crc(reply) if crc else reply
 
 

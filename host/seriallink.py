@@ -12,7 +12,7 @@ import logging
 import re
 import threading
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import serial
 from crc import Calculator, Crc16
@@ -79,6 +79,16 @@ def _fields(text: str) -> dict[str, str]:
     return dict(m.groups() for m in re.finditer(r"(\w+)=(\S+)", text))
 
 
+def skip_echo(readline: Callable[[], str], sent: str) -> str:
+    """The reply to ``sent``: a console on a terminal echoes a human-mode line (and an empty one)
+    before it answers, so the echo is skipped."""
+    for _ in range(3):
+        line = readline()
+        if line not in ("", sent):
+            return line
+    return line
+
+
 class SerialLink(Link):
     """Nodes reached through their consoles: ``SerialLink({1: "/dev/pts/3", 2: "/dev/pts/4"})``.
 
@@ -112,7 +122,7 @@ class SerialLink(Link):
         time.sleep(0.05)
         sp.reset_input_buffer()
         sp.write(b"crc on\r")
-        reply = self._readline(node, self.timeout)
+        reply = skip_echo(lambda: self._readline(node, self.timeout), "crc on")
         if strip_crc(reply) != "ok crc on":
             raise LinkError(f"node {node}: could not enter machine mode: {reply!r}")
 

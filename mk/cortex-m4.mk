@@ -36,8 +36,12 @@ CM4_ARCH     := -mcpu=cortex-m4 -mthumb -mfloat-abi=soft
 CM4_OPT      ?= -O2
 CM4_OPT_SIZE ?= -Os
 CM4_HOT      := rc_fixed rc_vec rc_fit rc_ik rc_pose
+# The console's line editing and echo (RC_CONSOLE_EDIT, rc_console.h) take 196 B of flash that
+# the node image does not have yet (32,764 of 32,768 B used): the target images leave them out
+# until the flash is freed (CM4_CONSOLE_EDIT=1 builds them in).
+CM4_CONSOLE_EDIT ?= 0
 CM4_BASE     := $(CORE_FLAGS) $(CM4_ARCH) -g -ffunction-sections -fdata-sections \
-                -fstack-usage -fcallgraph-info=su
+                -fstack-usage -fcallgraph-info=su -DRC_CONSOLE_EDIT=$(CM4_CONSOLE_EDIT)
 CM4_CFLAGS   := $(CM4_BASE) $(CM4_OPT)
 CM4_PFLAGS   := $(CM4_CFLAGS) -I$(CM4_PORT) -Ifirmware/port/sim
 CM4_LDFLAGS  := $(CM4_ARCH) -nostdlib -nostartfiles -Wl,--gc-sections -Wl,--no-warn-rwx-segments \

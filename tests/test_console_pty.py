@@ -42,8 +42,11 @@ class PtyNode:
         self.port = serial.Serial(self.path, 115200, timeout=5)
 
     def ask(self, line: str) -> str:
+        """The reply to ``line`` (its echo in human mode skipped)."""
         self.port.write(line.encode() + b"\r")
         reply = self.port.readline().decode("ascii")
+        if reply == line + "\r\n":  # the echo of a human-mode line
+            reply = self.port.readline().decode("ascii")
         assert reply.endswith("\r\n"), repr(reply)
         return reply[:-2]
 
@@ -85,12 +88,37 @@ def test_machine_mode(node: PtyNode) -> None:
 
 def test_garbage_on_the_pty(node: PtyNode) -> None:
     node.port.write(bytes(range(256)) + b"\r" + b"A" * 1000 + b"\r")
-    time.sleep(0.2)
-    replies = []
-    while node.port.in_waiting:
-        replies.append(node.port.readline().decode("ascii"))
-    assert all(r.startswith("err ") for r in replies), replies
+    lines: list[str] = []
+    while not (lines and lines[-1].startswith("err line_too_long")):
+        line = node.port.readline().decode("ascii", errors="replace")
+        assert line and len(lines) < 20, lines
+        lines.append(line)
+    # the echo of what was typed (Ctrl-C: "^C"), and one error per line: LF, CR, CR, and the
+    # long line
+    errors = [ln.split(" (")[0] for ln in lines if ln.startswith(("ok", "err"))]
+    assert errors == ["err bad_character"] * 3 + ["err line_too_long max=120\r\n"], lines
+    assert lines[0] == "^C\r\n" and lines[-2] == "A" * 120 + "\r\n", lines
     assert node.ask("status").startswith("ok node=1")
+
+
+def test_a_person_typing_sees_an_echo_and_can_edit_the_line(node: PtyNode) -> None:
+    """As in miniterm: the typed characters come back, backspace erases, arrow keys are ignored,
+    Ctrl-C drops the line; in machine mode nothing is echoed."""
+    port = node.port
+    port.write(b"verx\x7fsion\r")
+    assert port.readline() == b"verx\x08 \x08sion\r\n"
+    assert port.readline().startswith(b"ok ringclimb-fw ")
+    port.write(b"\x1b[A\x1b[D\x1bOPstatus\r")  # up, left, F1, then a command
+    assert port.readline() == b"status\r\n"
+    assert port.readline().startswith(b"ok node=1 role=gait_master state=idle")
+    port.write(b"climb 300\x03")
+    assert port.readline() == b"climb 300^C\r\n"
+    assert node.ask("status").startswith("ok node=1 role=gait_master state=idle")  # no climb
+    port.write(b"crc on\r")
+    assert port.readline() == b"crc on\r\n"
+    assert check_crc(port.readline().decode().rstrip()) == "ok crc on"
+    port.write(with_crc("version").encode() + b"\r")
+    assert check_crc(port.readline().decode().rstrip()).startswith("ok ringclimb-fw ")
 
 
 def test_motion_commands_and_parameter_interlock(node: PtyNode) -> None:

@@ -418,6 +418,8 @@ void rc_console_init(rc_console_t *con, rc_node_t *node, rc_console_write_fn wri
     con->overflow = false;
     con->bad_char = false;
     con->after_cr = false;
+    con->echo = false;
+    con->esc = 0;
     con->eol = eol;
     con->node = node;
     con->write = write;
@@ -540,27 +542,73 @@ static void rc_console_end_line(rc_console_t *con)
     con->bad_char = false;
 }
 
+/* what the typist sees (human mode with echo on only) */
+static void rc_console_echo(rc_console_t *con, const char *text, size_t n)
+{
+    if (RC_CONSOLE_EDIT && con->echo && !con->machine) {
+        con->write(con->write_ctx, text, n);
+    }
+}
+
+/* the bytes of a key's escape sequence (ESC [ params final, ESC O x): true when b is one of them
+ * (and is dropped); an ESC followed by anything else is dropped alone */
+static bool rc_console_in_escape(rc_console_t *con, uint8_t b)
+{
+    switch (con->esc) {
+    case 1u: /* after ESC */
+        con->esc = b == '[' ? 2u : b == 'O' ? 3u : 0u;
+        return con->esc != 0u;
+    case 2u: /* CSI: parameter and intermediate bytes up to a final byte 0x40..0x7E */
+        if (b < 0x20u || b > 0x7Eu) {
+            con->esc = 0;
+            return false;
+        }
+        if (b >= 0x40u) {
+            con->esc = 0;
+        }
+        return true;
+    case 3u: /* SS3: one more byte */
+        con->esc = 0;
+        return true;
+    default:
+        con->esc = b == 0x1Bu ? 1u : 0u;
+        return con->esc != 0u;
+    }
+}
+
 void rc_console_feed(rc_console_t *con, const uint8_t *data, size_t len)
 {
     for (size_t i = 0; i < len; ++i) {
         uint8_t b = data[i];
         bool was_cr = con->after_cr;
         con->after_cr = false;
+        if (RC_CONSOLE_EDIT && rc_console_in_escape(con, b)) {
+            continue;
+        }
         if (b == '\r' || b == '\n') {
             if (b == '\n' && was_cr) {
                 continue; /* second half of CRLF */
             }
             con->after_cr = b == '\r';
+            rc_console_echo(con, con->eol, con->eol[1] != '\0' ? 2u : 1u);
             rc_console_end_line(con);
         } else if (b == 0x08u || b == 0x7Fu) {
             if (con->len > 0u && !con->overflow) {
                 con->len--;
+                rc_console_echo(con, "\b \b", 3u);
             }
+        } else if (RC_CONSOLE_EDIT && b == 0x03u) { /* Ctrl-C: drop the line */
+            con->len = 0;
+            con->overflow = false;
+            con->bad_char = false;
+            rc_console_echo(con, "^C", 2u);
+            rc_console_echo(con, con->eol, con->eol[1] != '\0' ? 2u : 1u);
         } else if (b == '\t' || (b >= 0x20u && b <= 0x7Eu)) {
             if (con->len >= RC_CONSOLE_LINE_MAX) {
                 con->overflow = true;
             } else {
                 con->line[con->len++] = b == '\t' ? ' ' : (char)b;
+                rc_console_echo(con, &con->line[con->len - 1u], 1u);
             }
         } else {
             con->bad_char = true;

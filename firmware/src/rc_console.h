@@ -4,6 +4,12 @@
  * line through the write callback.  Printable ASCII is collected, backspace/DEL erase, CR or LF
  * (or CRLF) end a line, tab counts as a space.  Lines longer than RC_CONSOLE_LINE_MAX and lines
  * containing other control bytes are answered with an error and otherwise ignored.
+ *
+ * Line editing (RC_CONSOLE_EDIT, on unless a build turns it off): Ctrl-C drops the line typed so
+ * far, and the escape sequences of a terminal's keys (arrows, Home, F1: ESC [ ... final byte,
+ * ESC O x) are ignored.  With `echo` set by the port (a terminal: the POSIX port's pty) and in
+ * human mode, the console echoes what is typed: each character, backspace as "\b \b", "^C" and
+ * the end of line; in machine mode it never echoes.
  * Legs are numbered 1..6 and sensors 1..3 in console text.
  *
  * Machine mode (`crc on`): every reply line ends in "*XXXX", the CRC-16/IBM-3740 in upper-case
@@ -16,6 +22,10 @@
 #include "rc_node.h"
 #include "rc_text.h"
 
+#ifndef RC_CONSOLE_EDIT
+#define RC_CONSOLE_EDIT 1
+#endif
+
 #define RC_CONSOLE_LINE_MAX 120
 #define RC_CONSOLE_ARGS_MAX 8
 
@@ -27,6 +37,8 @@ typedef struct {
     bool overflow;   /* the current line exceeded RC_CONSOLE_LINE_MAX */
     bool bad_char;   /* the current line contained a control byte */
     bool after_cr;   /* swallow the LF of a CRLF */
+    bool echo;       /* echo typed bytes in human mode (set by the port, off after init) */
+    uint8_t esc;     /* inside a key's escape sequence: 1 after ESC, 2 in CSI, 3 after ESC O */
     const char *eol; /* "\n" or "\r\n" */
     bool machine;      /* machine mode: CRC on every line */
     bool machine_next; /* the mode after the current reply */

@@ -309,6 +309,7 @@ int main(int argc, char **argv)
         app.console_out = STDOUT_FILENO;
     }
     rc_console_init(&app.con, &app.node, console_write, &app, app.console_is_pty ? "\r\n" : "\n");
+    app.con.echo = app.console_is_pty; /* a terminal: a person may be typing (miniterm) */
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     signal(SIGPIPE, SIG_IGN);

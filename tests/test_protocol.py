@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import random
+import subprocess
+import sys
+from pathlib import Path
 
 import can
 import pytest
@@ -290,3 +293,27 @@ def test_protect_bytes_properties(data_id: int, payload: bytes, counter: int) ->
     assert out[0] == e2e_crc(data_id, out)
     # the CRC does not depend on what byte 0 held
     assert protect_bytes(data_id, bytes([out[0] ^ 0x5A]) + out[1:], counter) == out
+
+
+def test_cantools_decode_of_a_trace_shows_millimetres_and_seconds(tmp_path: Path) -> None:
+    """What a user runs on a trace.log (candump format): physical values with their units."""
+    db = database()
+    legs = db.get_message_by_name("SimLegPos123_N1")
+    clamp = db.get_message_by_name("ClampState_N1")
+    frames = [
+        (legs.frame_id, legs.encode({"Leg1Pos_10um": 45_123, "Leg2Pos_10um": 38_000,
+                                     "Leg3Pos_10um": 58_000, "TickLow": 7, "EndStop": 0,
+                                     "DriveFault": 0}, scaling=False)),
+        (clamp.frame_id, clamp.encode({"Crc": 0, "Counter": 1, "State": 3, "PadContact": 7,
+                                       "ClosedSw": 1, "OpenSw": 0, "Release": 0, "ReqSeq": 2,
+                                       "TimeInState_ms": 1500}, scaling=False)),
+    ]
+    log = "".join(f"(0.{k:06d}) vcan0 {fid:03X}#{bytes(data).hex().upper()}\n"
+                  for k, (fid, data) in enumerate(frames))
+    proc = subprocess.run([sys.executable, "-m", "cantools", "decode", "--single-line",
+                           str(protocol.DBC_PATH)], input=log, capture_output=True, text=True,
+                          timeout=60, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert "Leg1Pos_10um: 451.23 mm" in proc.stdout, proc.stdout
+    assert "Leg3Pos_10um: 580.0 mm" in proc.stdout, proc.stdout
+    assert "TimeInState_ms: 1.5 s" in proc.stdout, proc.stdout

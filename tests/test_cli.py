@@ -319,3 +319,19 @@ def test_the_hub_warns_when_a_client_opens_a_bus_no_one_else_uses(
         for s in (a, b, c):
             s.close()
         hub.stop()
+
+
+def test_a_failed_sim_run_says_which_expectations_it_missed() -> None:
+    from ringclimb.hil.sim.simulation import summary
+
+    keys = ("scenario", "result", "target_height_mm", "reached_height_mm",
+            "returned_home_error_mm", "sim_time_s", "wall_time_s", "realtime_factor", "intervals",
+            "max_centring_error_mm", "ik_max_err_um", "fit_max_err_um", "falls", "collisions")
+    report: dict[str, object] = dict.fromkeys(keys, 0)
+    report |= {"result": "fail", "invariant_violations": [],
+               "checks": {"falls": True, "reach": False, "no_fault": False}}
+    lines = summary(report).splitlines()
+    assert lines[1].split() == ["result", "fail"]
+    assert lines[2].split(None, 1) == ["failed_checks", "reach, no_fault"]
+    report |= {"result": "pass", "checks": {"falls": True}}
+    assert "failed_checks" not in summary(report)

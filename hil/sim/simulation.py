@@ -654,6 +654,9 @@ def summary(report: dict[str, Any]) -> str:
     w = max(len(k) for k in keys)
     rows = [f"{k:<{w}}  {report[k]}" for k in keys]
     rows.append(f"{'invariant_violations':<{w}}  {len(report['invariant_violations'])}")
+    failed = [name for name, ok in report.get("checks", {}).items() if not ok]
+    if failed:  # why the run failed: the expectations it did not meet
+        rows.insert(2, f"{'failed_checks':<{w}}  {', '.join(failed)}")
     return "\n".join(rows)
 
 

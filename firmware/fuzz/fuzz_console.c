@@ -175,13 +175,45 @@ static void fz_feed_run(const uint8_t *p, size_t n, bool chunked)
     }
 }
 
+/* A terminal key's escape sequence (ECMA-48: ESC [ parameter/intermediate bytes 0x20..0x3F, a
+ * final byte 0x40..0x7E; ESC O and one printable byte), which the console drops: true when b is
+ * one of its bytes.  A lone ESC is dropped, an ESC always starts a new sequence, and no other
+ * control byte is part of one. */
+static bool fz_in_escape(uint8_t *state, uint8_t b)
+{
+    bool printable = b >= 0x20u && b <= 0x7Eu;
+    uint8_t s = *state;
+    *state = b == 0x1Bu ? 1u : 0u;
+    if (b == 0x1Bu) {
+        return true;
+    }
+    if (s == 1u) {
+        *state = b == '[' ? 2u : b == 'O' ? 3u : 0u;
+        return *state != 0u;
+    }
+    if (s == 2u) {
+        *state = printable && b < 0x40u ? 2u : 0u;
+        return printable;
+    }
+    return s == 3u && printable;
+}
+
 static void fz_run_stream(const uint8_t *s, size_t n, bool step, bool chunked)
 {
     fz_line_t line = {0};
+    uint8_t esc = 0;
     size_t run = 0; /* start of the bytes not yet fed */
     uint32_t now = 0;
     for (size_t i = 0; i < n; ++i) {
         uint8_t b = s[i];
+        if (fz_in_escape(&esc, b)) {
+            line.after_cr = false;
+            continue;
+        }
+        if (b == 0x03u) { /* Ctrl-C: the line so far is dropped */
+            memset(&line, 0, sizeof line);
+            continue;
+        }
         if (b != '\r' && b != '\n') {
             if (b == 0x08u || b == 0x7Fu) {
                 line.edited = true;

@@ -551,9 +551,14 @@ static void rc_console_echo(rc_console_t *con, const char *text, size_t n)
 }
 
 /* the bytes of a key's escape sequence (ESC [ params final, ESC O x): true when b is one of them
- * (and is dropped); an ESC followed by anything else is dropped alone */
+ * (and is dropped); an ESC followed by anything else is dropped alone; a control byte other than
+ * ESC is never part of a sequence (it ends one and counts as itself) */
 static bool rc_console_in_escape(rc_console_t *con, uint8_t b)
 {
+    if (b == 0x1Bu) { /* ESC starts a sequence, also inside another */
+        con->esc = 1u;
+        return true;
+    }
     switch (con->esc) {
     case 1u: /* after ESC */
         con->esc = b == '[' ? 2u : b == 'O' ? 3u : 0u;
@@ -567,12 +572,11 @@ static bool rc_console_in_escape(rc_console_t *con, uint8_t b)
             con->esc = 0;
         }
         return true;
-    case 3u: /* SS3: one more byte */
+    case 3u: /* SS3: one more (printable) byte */
         con->esc = 0;
-        return true;
+        return b >= 0x20u && b <= 0x7Eu;
     default:
-        con->esc = b == 0x1Bu ? 1u : 0u;
-        return con->esc != 0u;
+        return false;
     }
 }
 

@@ -451,36 +451,35 @@ def console_burst(path: str, lines: list[bytes], expect: int, quiet_s: float,
     import tty
 
     tty.setraw(fd, termios.TCSANOW)
-    got: list[bytes] = []
     buf = bytearray()
-
-    def reader() -> None:
-        import select
-
-        last = time.monotonic()
-        while len(got) < expect and time.monotonic() - last < quiet_s:
-            r, _, _ = select.select([fd], [], [], 0.2)
-            if not r:
-                continue
-            try:
-                chunk = os.read(fd, 1 << 16)
-            except OSError:
-                return
-            last = time.monotonic()
-            buf.extend(chunk)
-            while (i := buf.find(b"\n")) >= 0:
-                got.append(bytes(buf[:i]).rstrip(b"\r"))
-                del buf[:i + 1]
-
-    t = threading.Thread(target=reader)
-    t.start()
     data = b"".join(lines)
-    view = memoryview(data)
-    while view:
-        n = os.write(fd, view[:4096])
-        view = view[n:]
+
+    def writer() -> None:
+        view = memoryview(data)
+        while view:
+            n = os.write(fd, view[:4096])
+            view = view[n:]
+
+    import select
+
+    t = threading.Thread(target=writer)
+    t.start()
+    last = time.monotonic()
+    lines_in = 0
+    while lines_in < expect and time.monotonic() - last < quiet_s:
+        r, _, _ = select.select([fd], [], [], 0.2)
+        if not r:
+            continue
+        try:
+            chunk = os.read(fd, 1 << 16)
+        except OSError:
+            break
+        last = time.monotonic()
+        buf.extend(chunk)
+        lines_in += chunk.count(b"\n")
     t.join()
     os.close(fd)
+    got = [ln.rstrip(b"\r") for ln in bytes(buf).split(b"\n")[:-1]]
     whole = sum(1 for g in got if reply_ok(g) and g.startswith(prefix))
     return {"sent": len(lines), "replies": len(got), "whole": whole,
             "cut_or_bad": sum(1 for g in got if not reply_ok(g)),

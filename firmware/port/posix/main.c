@@ -27,11 +27,24 @@
 #include "rc_node.h"
 #include "rc_sim_io.h"
 
+/* Console output waiting for the pty's reader.  Replies are queued whole and written as the
+ * reader takes them; input is fed to the console only while a whole reply of the largest size
+ * fits, so under any burst every line gets its one reply, whole, and a reader that stops
+ * reading stops the console's input (the sender's writes wait), never the node. */
+#define CONSOLE_OUT_CAP 16384u
+#define CONSOLE_IN_CHUNK 512u
+
 typedef struct {
     int console_in;
     int console_out;
     bool console_is_pty;
     int console_slave; /* our own handle on the pty's slave side (kept open) */
+    char out[CONSOLE_OUT_CAP]; /* pty: replies not yet taken by the reader */
+    size_t out_len;
+    uint32_t out_lost; /* replies that found no room (never expected; reported on stderr) */
+    uint8_t in[CONSOLE_IN_CHUNK]; /* input read but not yet fed to the console */
+    size_t in_len;
+    size_t in_pos;
     const char *params_path;
     nv_file_t nv_file;
     rc_nv_t nv;
@@ -59,9 +72,47 @@ static uint64_t now_ms(void)
     return (uint64_t)ts.tv_sec * 1000u + (uint64_t)ts.tv_nsec / 1000000u;
 }
 
+/* Write what the pty's reader takes now (non-blocking); 0, or -1 when the pty is broken. */
+static int console_flush(app_t *app)
+{
+    size_t off = 0;
+    while (off < app->out_len) {
+        ssize_t n = write(app->console_out, app->out + off, app->out_len - off);
+        if (n < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            if (errno == EAGAIN || errno == EWOULDBLOCK) {
+                break;
+            }
+            app->out_len = 0;
+            return -1;
+        }
+        off += (size_t)n;
+    }
+    memmove(app->out, app->out + off, app->out_len - off);
+    app->out_len -= off;
+    return 0;
+}
+
 static void console_write(void *ctx, const char *data, size_t len)
 {
     app_t *app = ctx;
+    if (app->console_is_pty) {
+        if (len > sizeof app->out - app->out_len) {
+            (void)console_flush(app);
+        }
+        if (len > sizeof app->out - app->out_len) {
+            /* cannot happen: input is fed only while a reply of the largest size fits */
+            if (app->out_lost++ == 0u) {
+                fprintf(stderr, "ringfw: console reply of %zu bytes found no room\n", len);
+            }
+            return;
+        }
+        memcpy(app->out + app->out_len, data, len);
+        app->out_len += len;
+        return;
+    }
     size_t off = 0;
     while (off < len) {
         ssize_t n = write(app->console_out, data + off, len - off);
@@ -69,15 +120,30 @@ static void console_write(void *ctx, const char *data, size_t len)
             if (errno == EINTR) {
                 continue;
             }
-            if (errno == EAGAIN && app->console_is_pty) {
-                return; /* nobody reads the pty: drop the reply rather than block the node */
-            }
-            if (!app->console_is_pty) {
-                exit(1); /* stdout gone */
-            }
-            return;
+            exit(1); /* stdout gone */
         }
         off += (size_t)n;
+    }
+}
+
+/* Room for one more reply of the largest size (a reply is at most one rc_text_t, its CRC and
+ * line end included). */
+static bool console_room(const app_t *app)
+{
+    return !app->console_is_pty || sizeof app->out - app->out_len >= RC_TEXT_CAP;
+}
+
+/* Feed buffered input byte by byte while a whole reply still fits (each byte ends at most one
+ * line, so it produces at most one reply). */
+static void console_feed_pending(app_t *app)
+{
+    while (app->in_pos < app->in_len && console_room(app)) {
+        rc_console_feed(&app->con, &app->in[app->in_pos], 1u);
+        app->in_pos++;
+    }
+    if (app->in_pos == app->in_len) {
+        app->in_pos = 0;
+        app->in_len = 0;
     }
 }
 
@@ -321,8 +387,22 @@ int main(int argc, char **argv)
         int console_slot = -1;
         int can_slot = -1;
         if (console_open) {
+            if (app.console_is_pty && app.out_len > 0u && console_flush(&app) != 0) {
+                console_open = false;
+                fprintf(stderr, "ringfw: console closed (%s)\n", strerror(errno));
+            }
+            console_feed_pending(&app);
+        }
+        if (console_open) {
+            short ev = 0;
+            if (app.in_len == 0u && console_room(&app)) {
+                ev |= POLLIN; /* more input only when its replies have room */
+            }
+            if (app.console_is_pty && app.out_len > 0u) {
+                ev |= POLLOUT;
+            }
             pfd[nfd].fd = app.console_in;
-            pfd[nfd].events = POLLIN;
+            pfd[nfd].events = ev;
             console_slot = nfd++;
         }
         if (app.have_can) {
@@ -344,11 +424,13 @@ int main(int argc, char **argv)
         if (can_slot >= 0 && (pfd[can_slot].revents & (POLLIN | POLLHUP | POLLERR)) != 0) {
             can_io_read(&app.can, t);
         }
-        if (console_slot >= 0 && (pfd[console_slot].revents & (POLLIN | POLLHUP | POLLERR)) != 0) {
-            uint8_t buf[512];
-            ssize_t n = read(app.console_in, buf, sizeof buf);
+        if (console_slot >= 0 && (pfd[console_slot].events & POLLIN) != 0 &&
+            (pfd[console_slot].revents & (POLLIN | POLLHUP | POLLERR)) != 0) {
+            ssize_t n = read(app.console_in, app.in, sizeof app.in);
             if (n > 0) {
-                rc_console_feed(&app.con, buf, (size_t)n);
+                app.in_len = (size_t)n;
+                app.in_pos = 0;
+                console_feed_pending(&app);
             } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
                 if (!app.console_is_pty) {
                     break; /* end of input: done */

@@ -145,6 +145,8 @@ class FaultCode(enum.IntEnum):
     WATCHDOG = 19
     PARAM_LOST = 20
     POSE_UNKNOWN = 21
+    PARAM_FALLBACK = 22
+    DUPLICATE_NODE = 23
 
 
 class FitStatus(enum.IntEnum):

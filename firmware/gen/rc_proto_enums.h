@@ -143,8 +143,10 @@ typedef enum {
     RC_FC_WATCHDOG = 19,
     RC_FC_PARAM_LOST = 20,
     RC_FC_POSE_UNKNOWN = 21,
+    RC_FC_PARAM_FALLBACK = 22,
+    RC_FC_DUPLICATE_NODE = 23,
 } rc_fault_code_t;
-#define RC_FC_COUNT (22u)
+#define RC_FC_COUNT (24u)
 
 /* Centring fit results (DBC Centring.FitStatus). */
 typedef enum {

@@ -277,6 +277,8 @@ extern "C" {
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_WATCHDOG_CHOICE (19u)
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_PARAM_LOST_CHOICE (20u)
 #define RINGCLIMB_FAULT_REPORT_N1_CODE_POSE_UNKNOWN_CHOICE (21u)
+#define RINGCLIMB_FAULT_REPORT_N1_CODE_PARAM_FALLBACK_CHOICE (22u)
+#define RINGCLIMB_FAULT_REPORT_N1_CODE_DUPLICATE_NODE_CHOICE (23u)
 
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_NONE_CHOICE (0u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_PEER_TIMEOUT_CHOICE (1u)
@@ -300,6 +302,8 @@ extern "C" {
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_WATCHDOG_CHOICE (19u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_PARAM_LOST_CHOICE (20u)
 #define RINGCLIMB_FAULT_REPORT_N2_CODE_POSE_UNKNOWN_CHOICE (21u)
+#define RINGCLIMB_FAULT_REPORT_N2_CODE_PARAM_FALLBACK_CHOICE (22u)
+#define RINGCLIMB_FAULT_REPORT_N2_CODE_DUPLICATE_NODE_CHOICE (23u)
 
 #define RINGCLIMB_PARAM_REQUEST_OP_GET_CHOICE (0u)
 #define RINGCLIMB_PARAM_REQUEST_OP_SET_CHOICE (1u)
@@ -1259,7 +1263,7 @@ struct ringclimb_fault_report_n1_t {
     uint8_t active;
 
     /**
-     * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error).
+     * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error). PARAM_FALLBACK (an event, Active = 0): at boot one bank was bad or unreadable and the node runs on the other bank's set; Detail = bank 0 status + 256 * bank 1 status + 65536 * the bank in use. PARAM_STORE (an event, Active = 0, at boot): the store can be read but not written (read-only, or a file of the wrong size), so parameter changes cannot be stored; Detail as PARAM_LOST. DUPLICATE_NODE (Active = 1 while seen, 0 once none for 2 s): frames carrying this node's identity came from another sender (two nodes with the same number on the bus); Detail = the CAN id, Count = such frames seen, saturating.
      *
      * Range: 0..21 (0..21 -)
      * Scale: 1
@@ -1313,7 +1317,7 @@ struct ringclimb_fault_report_n2_t {
     uint8_t active;
 
     /**
-     * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error).
+     * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error). PARAM_FALLBACK (an event, Active = 0): at boot one bank was bad or unreadable and the node runs on the other bank's set; Detail = bank 0 status + 256 * bank 1 status + 65536 * the bank in use. PARAM_STORE (an event, Active = 0, at boot): the store can be read but not written (read-only, or a file of the wrong size), so parameter changes cannot be stored; Detail as PARAM_LOST. DUPLICATE_NODE (Active = 1 while seen, 0 once none for 2 s): frames carrying this node's identity came from another sender (two nodes with the same number on the bus); Detail = the CAN id, Count = such frames seen, saturating.
      *
      * Range: 0..21 (0..21 -)
      * Scale: 1

@@ -26,6 +26,8 @@
 #include "rc_console.h"
 #include "rc_node.h"
 #include "rc_sim_io.h"
+#include "rc_proto_enums.h"
+#include "ringclimb.h"
 
 /* Console output waiting for the pty's reader.  Replies are queued whole and written as the
  * reader takes them; input is fed to the console only while a whole reply of the largest size
@@ -48,6 +50,16 @@ typedef struct {
     const char *params_path;
     nv_file_t nv_file;
     rc_nv_t nv;
+    bool nv_usable;    /* the store was read (rc_nv_boot ran) */
+    /* events this port reports in a FaultReport once the bus is up */
+    uint8_t boot_event;      /* RC_FC_PARAM_FALLBACK / RC_FC_PARAM_STORE, 0 = none */
+    int32_t boot_detail;
+    /* another sender of this node's frames (a second node with the same number) */
+    uint32_t dup_frames;
+    uint32_t dup_id;
+    uint64_t dup_last_ms;
+    uint64_t dup_report_ms;
+    bool dup_active;
     can_io_t can;
     bool have_can;
     rc_node_t node;
@@ -159,6 +171,11 @@ static int hal_params_store(void *ctx, const rc_params_t *params)
     if (app->params_path == NULL) {
         return 0; /* no storage configured: the value lives until the process ends */
     }
+    if (!app->nv_usable) {
+        fprintf(stderr, "ringfw: %s: parameters not stored (the store cannot be used)\n",
+                app->params_path);
+        return -1;
+    }
     int rc = rc_nv_write(&app->nv, params);
     if (rc != RC_OK) {
         fprintf(stderr, "ringfw: %s: parameters not stored (error %d), the stored set is unchanged\n",
@@ -168,26 +185,53 @@ static int hal_params_store(void *ctx, const rc_params_t *params)
     return 0;
 }
 
+static int load_import(app_t *app, const char *import_path);
+
 static const char *bank_name(uint8_t st)
 {
     static const char *const names[] = {"valid", "blank", "bad", "unreadable"};
     return st < 4u ? names[st] : "?";
 }
 
-/* Boot the parameters from the store (--params) and the text file (--params-import). */
+/* Boot the parameters from the store (--params) and the text file (--params-import).  The
+ * node boots whatever the store's state: on the best valid bank, or on defaults with a fault;
+ * every fallback is named on stderr and, once the bus is up, in a FaultReport. */
 static int load_params(app_t *app, const char *import_path)
 {
     char err[512];
     if (app->params_path != NULL) {
-        if (nv_file_open(&app->nv_file, app->params_path, err, sizeof err) != 0) {
+        int open_rc = nv_file_open(&app->nv_file, app->params_path, err, sizeof err);
+        if (open_rc == NV_FILE_UNUSABLE) {
+            /* nothing to read: defaults, and the fault says the set is lost */
+            rc_node_nv_boot(&app->node, RC_NODE_NV_LOST, 0x0303u);
+            fprintf(stderr, "ringfw: --params: %s: running on defaults, fault PARAM_LOST raised\n",
+                    err);
+            return load_import(app, import_path);
+        }
+        app->nv_usable = true;
+        if (open_rc == NV_FILE_DEGRADED) {
             fprintf(stderr, "ringfw: --params: %s\n", err);
-            return -1;
         }
         rc_params_t p;
         int rc = rc_nv_boot(&app->nv, &app->nv_file.io, &p);
         uint16_t detail = (uint16_t)(app->nv.bank[0] | (app->nv.bank[1] << 8));
+        if (open_rc == NV_FILE_DEGRADED) {
+            app->boot_event = (uint8_t)RC_FC_PARAM_STORE;
+            app->boot_detail = detail;
+        }
         if (rc == RC_OK && rc_node_load_params(&app->node, &p) == RC_OK) {
             rc_node_nv_boot(&app->node, RC_NODE_NV_STORED, detail);
+            int other = 1 - app->nv.active;
+            uint8_t st = app->nv.bank[other];
+            if (st == (uint8_t)RC_NV_BANK_BAD || st == (uint8_t)RC_NV_BANK_IO) {
+                fprintf(stderr,
+                        "ringfw: %s: bank %d %s: running on bank %d's set (seq %lu), event "
+                        "PARAM_FALLBACK\n",
+                        app->params_path, other, bank_name(st), app->nv.active,
+                        (unsigned long)app->nv.seq);
+                app->boot_event = (uint8_t)RC_FC_PARAM_FALLBACK;
+                app->boot_detail = (int32_t)detail | (int32_t)app->nv.active << 16;
+            }
         } else if (rc == RC_NV_BLANK) {
             rc_node_nv_boot(&app->node, RC_NODE_NV_BLANK, detail);
         } else {
@@ -199,6 +243,12 @@ static int load_params(app_t *app, const char *import_path)
                     rc == RC_OK ? ", the stored set does not fit the robot" : "");
         }
     }
+    return load_import(app, import_path);
+}
+
+static int load_import(app_t *app, const char *import_path)
+{
+    char err[512];
     if (import_path != NULL) {
         rc_params_t p = app->node.params;
         if (access(import_path, R_OK) != 0) {
@@ -221,10 +271,76 @@ static int load_params(app_t *app, const char *import_path)
     return 0;
 }
 
+/* A frame of this node's own heartbeat: another sender has this node's number (a bus never
+ * returns a node its own frames: the hub relays to the others, SocketCAN loops back only to
+ * other sockets). */
+static void note_duplicate(app_t *app, uint32_t id)
+{
+    uint64_t t = now_ms();
+    app->dup_frames++;
+    app->dup_id = id;
+    app->dup_last_ms = t;
+    if (!app->dup_active) {
+        app->dup_active = true;
+        app->dup_report_ms = 0;
+        fprintf(stderr,
+                "ringfw: node %u: another node %u is on the bus (its Heartbeat_N%u, id 0x%03X, "
+                "came from another sender): fault DUPLICATE_NODE reported\n",
+                (unsigned)app->node.id, (unsigned)app->node.id, (unsigned)app->node.id,
+                (unsigned)id);
+    }
+}
+
 static void can_rx(void *ctx, uint32_t id, const uint8_t *data, uint8_t len)
 {
     app_t *app = ctx;
+    if (id == RINGCLIMB_HEARTBEAT_N1_FRAME_ID + app->node.id - 1u) {
+        note_duplicate(app, id);
+    }
     rc_sim_io_rx(&app->sim, id, data, len);
+}
+
+static void send_fault_event(app_t *app, uint8_t code, bool active, uint32_t count,
+                             int32_t detail)
+{
+    struct ringclimb_fault_report_n1_t m = {0};
+    uint8_t buf[8];
+    m.node = app->node.id;
+    m.active = active ? 1u : 0u;
+    m.code = code;
+    m.count = (uint8_t)(count > 255u ? 255u : count);
+    m.detail = detail;
+    int n = ringclimb_fault_report_n1_pack(buf, &m, sizeof buf);
+    if (n > 0) {
+        (void)can_io_send(&app->can, RINGCLIMB_FAULT_REPORT_N1_FRAME_ID + app->node.id - 1u, buf,
+                          (uint8_t)n);
+    }
+}
+
+/* The port's own reports: the store's boot event once the bus is up, the duplicate-node fault
+ * every second while seen, cleared 2 s after the last duplicate frame. */
+static void port_events(app_t *app, uint64_t t)
+{
+    if (!app->have_can || !can_io_up(&app->can)) {
+        return;
+    }
+    if (app->boot_event != 0u) {
+        send_fault_event(app, app->boot_event, false, 1u, app->boot_detail);
+        app->boot_event = 0;
+    }
+    if (app->dup_active) {
+        if (t - app->dup_last_ms > 2000u) {
+            app->dup_active = false;
+            send_fault_event(app, (uint8_t)RC_FC_DUPLICATE_NODE, false, app->dup_frames,
+                             (int32_t)app->dup_id);
+            fprintf(stderr, "ringfw: node %u: no other node %u heard for 2 s\n",
+                    (unsigned)app->node.id, (unsigned)app->node.id);
+        } else if (app->dup_report_ms == 0u || t - app->dup_report_ms >= 1000u) {
+            app->dup_report_ms = t;
+            send_fault_event(app, (uint8_t)RC_FC_DUPLICATE_NODE, true, app->dup_frames,
+                             (int32_t)app->dup_id);
+        }
+    }
 }
 
 static int open_pty(app_t *app)
@@ -406,6 +522,7 @@ int main(int argc, char **argv)
             console_slot = nfd++;
         }
         if (app.have_can) {
+            port_events(&app, t);
             (void)can_io_flush(&app.can); /* what the last pass sent, in one write */
             int fd = can_io_service(&app.can, t);
             if (fd >= 0) {

@@ -31,7 +31,7 @@ static int nv_file_erase(void *ctx, uint8_t bank)
     nv_file_t *f = ctx;
     uint8_t ff[NV_FILE_BANK_SIZE];
     memset(ff, 0xFF, sizeof ff);
-    if (bank > 1u || nv_file_pwrite(f->fd, ff, sizeof ff, (off_t)bank * NV_FILE_BANK_SIZE) != 0) {
+    if (f->read_only || bank > 1u || nv_file_pwrite(f->fd, ff, sizeof ff, (off_t)bank * NV_FILE_BANK_SIZE) != 0) {
         return -1;
     }
     return fdatasync(f->fd) == 0 ? 0 : -1;
@@ -41,7 +41,7 @@ static int nv_file_program(void *ctx, uint8_t bank, uint32_t off, const uint8_t 
                            uint32_t len)
 {
     nv_file_t *f = ctx;
-    if (bank > 1u || off > NV_FILE_BANK_SIZE || len > NV_FILE_BANK_SIZE - off ||
+    if (f->read_only || bank > 1u || off > NV_FILE_BANK_SIZE || len > NV_FILE_BANK_SIZE - off ||
         nv_file_pwrite(f->fd, data, len, (off_t)bank * NV_FILE_BANK_SIZE + off) != 0) {
         return -1;
     }
@@ -55,6 +55,9 @@ static int nv_file_read(void *ctx, uint8_t bank, uint32_t off, uint8_t *data, ui
         return -1;
     }
     off_t at = (off_t)bank * NV_FILE_BANK_SIZE + off;
+    if (at + (off_t)len > f->size) {
+        return -1; /* past the end of a truncated file */
+    }
     while (len > 0) {
         ssize_t n = pread(f->fd, data, len, at);
         if (n < 0 && errno == EINTR) {
@@ -119,39 +122,53 @@ static bool nv_file_looks_text(int fd)
 
 int nv_file_open(nv_file_t *f, const char *path, char *err, unsigned errlen)
 {
+    int rc = NV_FILE_OK;
+    f->read_only = false;
+    f->size = 0;
     f->fd = open(path, O_RDWR);
     if (f->fd < 0 && errno == ENOENT) {
         if (nv_file_create(path, err, errlen) != 0) {
-            return -1;
+            return NV_FILE_UNUSABLE;
         }
         f->fd = open(path, O_RDWR);
     }
+    if (f->fd < 0 && (errno == EACCES || errno == EROFS || errno == EPERM)) {
+        int why = errno;
+        f->fd = open(path, O_RDONLY);
+        if (f->fd >= 0) {
+            f->read_only = true;
+            rc = NV_FILE_DEGRADED;
+            snprintf(err, errlen, "%s: read-only (%s): parameter changes cannot be stored", path,
+                     strerror(why));
+        }
+    }
     if (f->fd < 0) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
-        return -1;
+        snprintf(err, errlen, "%s: cannot be read: %s", path, strerror(errno));
+        return NV_FILE_UNUSABLE;
     }
     struct stat st;
     if (fstat(f->fd, &st) != 0 || !S_ISREG(st.st_mode)) {
         snprintf(err, errlen, "%s: not a regular file", path);
         nv_file_close(f);
-        return -1;
+        return NV_FILE_UNUSABLE;
     }
+    f->size = st.st_size;
     if (st.st_size != (off_t)NV_FILE_SIZE) {
         bool text = nv_file_looks_text(f->fd);
+        f->read_only = true;
+        rc = NV_FILE_DEGRADED;
         snprintf(err, errlen,
                  "%s: %lld bytes, a parameter store is exactly %u bytes (two %u-byte banks)%s",
                  path, (long long)st.st_size, NV_FILE_SIZE, NV_FILE_BANK_SIZE,
                  text ? "; this looks like a name=value text file: load it with --params-import"
-                      : "; the file is left unchanged");
-        nv_file_close(f);
-        return -1;
+                      : "; its banks are read as far as they go, the file is left unchanged");
     }
     f->io.ctx = f;
     f->io.bank_size = NV_FILE_BANK_SIZE;
     f->io.erase = nv_file_erase;
     f->io.program = nv_file_program;
     f->io.read = nv_file_read;
-    return 0;
+    return rc;
 }
 
 void nv_file_close(nv_file_t *f)

@@ -180,11 +180,12 @@ def test_broken_params_text_is_refused(
     assert nv_read_store((tmp_path / "s.params").read_bytes()) is None  # nothing stored
 
 
-def test_a_text_file_given_as_the_store_is_refused_unchanged(ringfw: Path, tmp_path: Path) -> None:
+def test_a_text_file_given_as_the_store_is_named_and_left_unchanged(ringfw: Path,
+                                                                   tmp_path: Path) -> None:
     f = tmp_path / "node1.params"
     f.write_text("step_um=45000\n")
     out = run(ringfw, "--console", "stdio", "--params", str(f))
-    assert out.returncode == 2
+    assert out.returncode == 0  # the node boots, on defaults with PARAM_LOST
     assert "looks like a name=value text file: load it with --params-import" in out.stderr.decode()
     assert f.read_text() == "step_um=45000\n"
 

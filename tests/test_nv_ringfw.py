@@ -183,30 +183,37 @@ def test_one_bad_bank_falls_back_to_the_other(ringfw: Path, tmp_path: Path) -> N
 
 
 @pytest.mark.parametrize(
-    ("content", "message"),
+    ("content", "message", "state"),
     [
-        (b"", "0 bytes, a parameter store is exactly 8192 bytes"),
-        (b"\xff" * 4000, "4000 bytes, a parameter store is exactly 8192 bytes"),
-        (b"\xff" * (NV_FILE_SIZE + 1), "8193 bytes"),
-        (b"step_um=45000\n", "looks like a name=value text file"),
+        (b"", "0 bytes, a parameter store is exactly 8192 bytes", b"params=lost fault=param_lost"),
+        (b"\xff" * 4000, "4000 bytes, a parameter store is exactly 8192 bytes",
+         b"params=lost fault=param_lost"),
+        # two blank banks read in full: never written, defaults without a fault
+        (b"\xff" * (NV_FILE_SIZE + 1), "8193 bytes", b"params=blank"),
+        (b"step_um=45000\n", "looks like a name=value text file", b"params=lost fault=param_lost"),
     ],
 )
-def test_a_file_that_is_not_a_store_is_refused_and_left_alone(
-    ringfw: Path, tmp_path: Path, content: bytes, message: str
+def test_a_file_that_is_not_a_store_boots_on_defaults_and_is_left_alone(
+    ringfw: Path, tmp_path: Path, content: bytes, message: str, state: bytes
 ) -> None:
     f = tmp_path / "s.params"
     f.write_bytes(content)
-    out = run(ringfw, "--console", "stdio", "--params", str(f), stdin=b"status\n")
-    assert out.returncode == 2 and out.stdout == b""
+    out = run(ringfw, "--console", "stdio", "--params", str(f),
+              stdin=b"status\nset step_um 41000\n")
+    assert out.returncode == 0, out
+    assert state in out.stdout, out.stdout
     assert message in out.stderr.decode(), out.stderr
-    assert f.read_bytes() == content
+    assert f.read_bytes() == content  # never written, not even by a set
 
 
-def test_a_directory_or_an_unwritable_place_is_refused(ringfw: Path, tmp_path: Path) -> None:
-    out = run(ringfw, "--console", "stdio", "--params", str(tmp_path))
-    assert out.returncode == 2 and b"ringfw: --params: " in out.stderr
-    out = run(ringfw, "--console", "stdio", "--params", str(tmp_path / "no" / "such" / "dir"))
-    assert out.returncode == 2 and b"cannot create" in out.stderr
+def test_a_directory_or_an_uncreatable_path_boots_on_defaults_with_the_fault(
+        ringfw: Path, tmp_path: Path) -> None:
+    for path, why in ((tmp_path, b"Is a directory"),
+                      (tmp_path / "no" / "such" / "dir", b"cannot create")):
+        out = run(ringfw, "--console", "stdio", "--params", str(path), stdin=b"status\n")
+        assert out.returncode == 0, out
+        assert b"params=lost fault=param_lost banks=0x0303" in out.stdout, out.stdout
+        assert why in out.stderr and b"running on defaults, fault PARAM_LOST" in out.stderr
 
 
 def test_a_record_length_matches_the_firmware_table() -> None:

@@ -19,6 +19,7 @@ BENCHES = {
     "climb": "ringclimb.hil.bench.climb",
     "sim": "ringclimb.hil.bench.sim",
     "soak": "ringclimb.hil.sim.soak",
+    "hardening": "ringclimb.hil.bench.hardening",
 }
 
 

@@ -20,6 +20,7 @@ repeating their answer without acting twice (protocol/README.md, "Requests").
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import logging
 import random
@@ -35,6 +36,7 @@ import can
 from cantools.database.can import Database
 from cantools.database.errors import EncodeError
 
+from ringclimb.host.counters import CounterStore
 from ringclimb.host.link import (
     Ack,
     CommandRefusedError,
@@ -63,6 +65,7 @@ from ringclimb.protocol import (
     database,
     e2e_info,
     encode,
+    protect,
 )
 from ringclimb.protocol.enums import Command, ParamOp, ParamStatus
 
@@ -115,15 +118,47 @@ def open_bus(interface: str | None = None, channel: str | None = None, *,
     if config["interface"] == "socketcand":
         # python-can retries a refused connection for 10 s, logging each try: ask once first
         address = (str(config["host"]), int(config["port"]))
-        try:
-            socket.create_connection(address, timeout=2.0).close()
-        except OSError as exc:
-            raise ConnectionError(f"no socketcand server at {address[0]}:{address[1]} ({exc}); "
-                                  "start one with `ringclimb hub`") from exc
+        greeting_check(address, timeout=2.0)
         # python-can warns for every read that splits a message: routine on a busy bus
         logging.getLogger("can.interfaces.socketcand").setLevel(logging.ERROR)
     log.debug("opening bus %s", config)
     return can.Bus(ignore_config=True, **config)
+
+
+def greeting_check(address: tuple[str, int], timeout: float = 2.0) -> None:
+    """Raise ConnectionError unless a socketcand server greets (``< hi >``) within ``timeout``:
+    python-can waits for the greeting without a time limit, so a port where something else
+    listens would hang every command."""
+    where = f"{address[0]}:{address[1]}"
+    try:
+        with socket.create_connection(address, timeout=timeout) as s:
+            deadline = time.monotonic() + timeout
+            got = b""
+            while b">" not in got:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise ConnectionError(f"{where} is not a socketcand server (no greeting "
+                                          f"within {timeout:g} s)")
+                s.settimeout(left)
+                chunk = s.recv(64)
+                if not chunk:
+                    break
+                got += chunk
+    except TimeoutError:
+        raise ConnectionError(f"{where} is not a socketcand server (no greeting within "
+                              f"{timeout:g} s)") from None
+    except OSError as exc:
+        raise ConnectionError(f"no socketcand server at {where} ({exc}); "
+                              "start one with `ringclimb hub`") from exc
+    if not got.replace(b" ", b"").startswith(b"<hi>"):
+        raise ConnectionError(f"{where} is not a socketcand server (it said {got[:32]!r})")
+
+
+def bus_key(config: Mapping[str, Any]) -> str:
+    """The name of a bus for the persisted alive counters."""
+    if config.get("interface") == "socketcand":
+        return f"socketcand:{config.get('host')}:{config.get('port')}:{config.get('channel')}"
+    return f"{config.get('interface')}:{config.get('channel')}"
 
 
 def bus_peer_closed(bus: can.BusABC) -> bool:
@@ -164,8 +199,17 @@ class CanLink(Link):
 
     def __init__(self, bus: can.BusABC, *, db: Database | None = None, owns_bus: bool = True,
                  param_ids: Mapping[str, int] | None = None, retries: int = 1,
-                 heartbeat_max_age_s: float = 0.5) -> None:
+                 heartbeat_max_age_s: float = 0.5, counters: CounterStore | None = None,
+                 reopen: Callable[[], can.BusABC] | None = None,
+                 reconnect_s: float = 0.5) -> None:
+        """``counters``: persisted E2E alive counters (:mod:`host.counters`; None: this
+        process's own, from 0).  ``reopen``: how to open the bus again when its server goes
+        away (the link then reconnects every ``reconnect_s`` until closed)."""
         self.bus = bus
+        self._counter_store = counters
+        self._reopen = reopen
+        self.reconnect_s = reconnect_s
+        self.reconnects = 0
         self.db = db or database()
         self.counters = LinkCounters()
         self.retries = max(0, retries)
@@ -192,8 +236,12 @@ class CanLink(Link):
     def open(cls, interface: str | None = None, channel: str | None = None, *,
              host: str | None = None, port: int | None = None, link_kwargs: Mapping[str, Any]
              | None = None, **bus_kwargs: Any) -> CanLink:
-        bus = open_bus(interface, channel, host=host, port=port, **bus_kwargs)
-        return cls(bus, **dict(link_kwargs or {}))
+        config = resolve_bus_config(interface, channel, host=host, port=port, **bus_kwargs)
+        bus = open_bus(**config)
+        kwargs: dict[str, Any] = {"counters": CounterStore(bus_key(config)),
+                                  "reopen": lambda: open_bus(**config)}
+        kwargs.update(link_kwargs or {})
+        return cls(bus, **kwargs)
 
     # ------------------------------------------------------------------ lifecycle
     def close(self) -> None:
@@ -246,7 +294,13 @@ class CanLink(Link):
         try:
             if e2e_info(msg, self.db) is not None:
                 with self._tx_lock:
-                    data = self._e2e_tx.protect(msg_name, signals)
+                    if self._counter_store is not None:
+                        last = self._e2e_tx._counters.get(msg_name, -1)
+                        counter = self._counter_store.next(msg_name, last)
+                        data = protect(msg_name, signals, counter, self.db)
+                        self._e2e_tx._counters[msg_name] = counter
+                    else:
+                        data = self._e2e_tx.protect(msg_name, signals)
             else:
                 data = encode(msg_name, signals, self.db)
         except EncodeError as exc:
@@ -432,16 +486,44 @@ class CanLink(Link):
                 if self._stop.is_set():
                     break
                 self._die(f"receive failed: {exc}")
+                if self._reconnect():
+                    continue
                 break
             if msg is None:
                 if bus_peer_closed(self.bus):
                     self._die("connection closed by the bus server")
+                    if self._reconnect():
+                        continue
                     break
                 continue
             try:
                 self._handle(msg)
             except Exception:  # a listener's bug must not kill the receive thread
                 log.exception("error handling frame %s", msg)
+
+    def _reconnect(self) -> bool:
+        """Open the bus again (every ``reconnect_s``) until it works or the link is closed."""
+        if self._reopen is None:
+            return False
+        old = self.bus
+        with contextlib.suppress(Exception):
+            old.shutdown()
+        while not self._stop.wait(self.reconnect_s):
+            try:
+                bus = self._reopen()
+            except (ConnectionError, can.CanError, OSError) as exc:
+                log.debug("reconnect failed: %s", exc)
+                continue
+            with self._tx_lock:
+                self.bus = bus
+            with self._cond:
+                self._dead = None
+                self._heartbeats.clear()
+                self._cond.notify_all()
+            self.reconnects += 1
+            log.warning("CAN link: reconnected to the bus")
+            return True
+        return False
 
     def _die(self, why: str) -> None:
         log.error("CAN link: %s", why)

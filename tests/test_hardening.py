@@ -219,3 +219,55 @@ def test_a_second_node_1_on_the_bus_is_reported_by_both() -> None:
         finally:
             hb.stop_process(second)
             hb.stop_process(first)
+
+
+def test_alive_counters_continue_across_host_processes(monkeypatch: pytest.MonkeyPatch,
+                                                       tmp_path: Path) -> None:
+    from ringclimb.host.canlink import CanLink
+
+    monkeypatch.setenv("RINGCLIMB_STATE_DIR", str(tmp_path))
+    with Hub(HubConfig(port=0)) as h:
+        node, _ = hb.start_node(h.port, 1)
+        try:
+            for _ in range(4):  # each link stands for one `ringclimb` command
+                link = CanLink.open(host="127.0.0.1", port=h.port, link_kwargs={"retries": 0})
+                try:
+                    # no retry: a rejected counter would leave the command unanswered
+                    assert link.command(1, "REPORT", timeout=2.0).ok
+                finally:
+                    link.close()
+            link = CanLink.open(host="127.0.0.1", port=h.port)
+            try:
+                assert link.status(1, timeout=3.0).rejected == 0
+            finally:
+                link.close()
+        finally:
+            hb.stop_process(node)
+
+
+def test_canlink_reconnects_when_the_hub_comes_back() -> None:
+    from ringclimb.host.canlink import CanLink
+
+    h = Hub(HubConfig(port=0)).start()
+    port = h.port
+    link = CanLink.open(host="127.0.0.1", port=port, link_kwargs={"reconnect_s": 0.1})
+    try:
+        h.stop()
+        assert _wait(lambda: not link.alive)
+        h = Hub(HubConfig(port=port)).start()
+        assert _wait(lambda: link.alive and link.reconnects == 1)
+        link.send("HostCommand", {"Target": 1, "Command": 7, "Seq": 1, "Arg": 0})
+        assert _wait(lambda: h.stats().frames_in == 1)
+    finally:
+        link.close()
+        h.stop()
+
+
+def test_a_port_that_is_no_hub_fails_within_the_timeout() -> None:
+    from ringclimb.host.canlink import open_bus
+
+    with socket.create_server(("127.0.0.1", 0)) as srv:
+        port = srv.getsockname()[1]
+        # python-can would wait for the greeting without end
+        with pytest.raises(ConnectionError, match="not a socketcand server"):
+            open_bus(host="127.0.0.1", port=port)

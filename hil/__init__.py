@@ -7,7 +7,10 @@ by role (each imports only the rooms above it in this list):
 * :mod:`hil.plant` — the plant simulator (structures, sensors, legs, clamps, invariants);
 * :mod:`hil.bus` — the virtual CAN bus (the socketcand codec and the hub);
 * :mod:`hil.sim` — the lock-step run (runner, the plant on the bus, oracles, scenarios,
-  faults, ``ringclimb sim`` and ``ringclimb soak``); its scenarios are ``hil/scenarios/*.toml``;
+  faults, ``ringclimb sim``, the soak's draw); its scenarios are ``hil/scenarios/*.toml``;
+* :mod:`hil.campaign` — many runs: the soak and sweeps (``ringclimb soak``, ``ringclimb
+  sweep``), sequential, on local workers or a Dask cluster; its specs are
+  ``hil/campaigns/*.toml``;
 * :mod:`hil.target` — the Cortex-M4 build under QEMU (images, kernel vectors, replay);
 * :mod:`hil.bench` — the benchmarks of ``make bench``.
 """

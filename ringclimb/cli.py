@@ -48,7 +48,8 @@ OPTIONAL_REGISTRARS: tuple[str, ...] = (
     "ringclimb.host.console:register",
     "ringclimb.host.seriallink:register",
     "ringclimb.hil.sim.simulation:register",
-    "ringclimb.hil.sim.soak:register",
+    "ringclimb.hil.campaign.soak:register",
+    "ringclimb.hil.campaign.sweep:register",
 )
 
 

@@ -23,7 +23,8 @@ TOP_MODULES = {"__init__": "ringclimb", "__main__": "ringclimb.cli", "cli": "rin
 OLD_NAMES = ("host", "hil", "protocol")
 #: the rooms of ringclimb.hil, lowest first (hil/__init__.py lists them): a room may import
 #: itself and the rooms before it
-ROOMS = ("robot", "reference", "bindings", "plant", "bus", "sim", "target", "bench")
+ROOMS = ("robot", "reference", "bindings", "plant", "bus", "sim", "campaign", "target",
+         "bench")
 
 
 @dataclass(frozen=True)

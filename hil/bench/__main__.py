@@ -18,7 +18,8 @@ BENCHES = {
     "target": "ringclimb.hil.target.bench",
     "climb": "ringclimb.hil.bench.climb",
     "sim": "ringclimb.hil.bench.sim",
-    "soak": "ringclimb.hil.sim.soak",
+    "soak": "ringclimb.hil.campaign.soak",
+    "campaign": "ringclimb.hil.bench.campaign",
 }
 
 

@@ -671,7 +671,8 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        result = Simulation(sc, out, realtime=args.realtime, colocate=not args.no_pin).run()
+        result = Simulation(sc, out, realtime=args.realtime, colocate=not args.no_pin,
+                            auto_resume=args.auto_resume).run()
     except (OSError, TimeoutError, ConnectionError) as exc:
         print(f"ringclimb sim: {exc}", file=sys.stderr)
         return 3
@@ -693,6 +694,9 @@ def register(sub: Any) -> None:
                    help="cap every climb/descend at this many mm (quick runs)")
     p.add_argument("--realtime", action="store_true",
                    help="run at wall-clock speed and print the consoles' pty paths")
+    p.add_argument("--auto-resume", action="store_true",
+                   help="the host's recovery policy: after a fault, once the injected faults "
+                   "are over, resume and climb what is left (as the soak's runs)")
     p.add_argument("--no-pin", action="store_true",
                    help="leave the runner, the nodes and the oracle process to the scheduler "
                    "(default: the runner and the nodes share one CPU, the oracles the others)")

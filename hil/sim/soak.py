@@ -11,21 +11,22 @@ run counts as
 * *unrecovered* otherwise (it neither reached its target nor stopped safely).
 
 Falls, collisions and invariant violations are counted over all runs; any of them is a failure
-of the safety case.  Prints JSON (``runs``, ``faults_injected``, ``falls``, ``collisions``,
-``invariant_violations``, ``unrecovered``, ``reached_target``, ``stopped_safely``, ``ok_share``)
-and, with ``--out``, writes it and the list of runs there.
+of the safety case.  The figures (:func:`soak_totals`): ``runs``, ``faults_injected``,
+``falls``, ``collisions``, ``invariant_violations``, ``unrecovered``, ``reached_target``,
+``stopped_safely``, ``errors`` (runs that crashed, hung or lost their worker), ``ok_share``.
+
+This module draws the runs (:func:`draw`), judges them and sums them up; the command, on local
+workers or a Dask cluster, is :mod:`hil.campaign.soak`.
 """
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
-import json
 import logging
 import random
 import sys
 import time
-from pathlib import Path
+from collections.abc import Iterator
 from typing import Any
 
 from ringclimb.hil.sim.faults import FAULT_KINDS, Fault
@@ -94,78 +95,57 @@ def classify(report: dict[str, Any], target_mm: float) -> str:
     return "unrecovered"
 
 
-def soak(runs: int, seed: int, progress: bool = True) -> tuple[dict[str, Any], list[dict]]:
+def draw(runs: int, seed: int) -> Iterator[Scenario]:
+    """The soak's runs in order, from one RNG: run ``k`` is the same whichever runs are run, and
+    wherever (``ringclimb soak --workers/--dask``: :mod:`hil.campaign.soak`)."""
     rng = random.Random(seed)
-    totals = {"runs": 0, "faults_injected": 0, "falls": 0, "collisions": 0,
-              "invariant_violations": 0, "unrecovered": 0, "reached_target": 0,
-              "stopped_safely": 0}
-    rows = []
-    t0 = time.perf_counter()
     for k in range(runs):
-        sc = random_scenario(rng, k)
-        r = Simulation(sc, None, progress=False, auto_resume=True).run().report
-        outcome = classify(r, sc.target_height_mm)
-        totals["runs"] += 1
+        yield random_scenario(rng, k)
+
+
+def soak_row(k: int, sc: Scenario, report: dict[str, Any]) -> dict[str, Any]:
+    """One run's line in ``soak_runs.json``."""
+    return {"run": k, "scenario": sc.name, "seed": sc.seed,
+            "noise_mm": sc.sensors.noise_mm, "target_mm": sc.target_height_mm,
+            "faults": [dataclasses.asdict(f) for f in sc.faults],
+            "outcome": classify(report, sc.target_height_mm),
+            "reached_mm": report["reached_height_mm"],
+            "reported": report["faults"], "falls": report["falls"],
+            "collisions": report["collisions"],
+            "invariant_violations": report["invariant_violations"][:5],
+            "final_state": report["final_state"]}
+
+
+def soak_totals(runs: list[tuple[str, dict[str, Any]]], errors: int = 0) -> dict[str, Any]:
+    """The soak's figures from each run's outcome (:func:`classify`) and report; ``errors``:
+    runs that gave no report (they count as runs, not as ok)."""
+    totals = {"runs": len(runs) + errors, "faults_injected": 0, "falls": 0, "collisions": 0,
+              "invariant_violations": 0, "unrecovered": 0, "reached_target": 0,
+              "stopped_safely": 0, "errors": errors}
+    for outcome, r in runs:
         totals["faults_injected"] += len(r["faults_injected"])
         totals["falls"] += r["falls"]
         totals["collisions"] += r["collisions"]
         totals["invariant_violations"] += len(r["invariant_violations"])
         totals["reached_target" if outcome == "reached" else outcome] += 1
-        rows.append({"run": k, "scenario": sc.name, "seed": sc.seed,
-                     "noise_mm": sc.sensors.noise_mm, "target_mm": sc.target_height_mm,
-                     "faults": [dataclasses.asdict(f) for f in sc.faults],
-                     "outcome": outcome, "reached_mm": r["reached_height_mm"],
-                     "reported": r["faults"], "falls": r["falls"],
-                     "collisions": r["collisions"],
-                     "invariant_violations": r["invariant_violations"][:5],
-                     "final_state": r["final_state"]})
-        if progress:
-            print(f"soak {k + 1}/{runs}: {sc.name} {outcome} "
-                  f"({', '.join(f.kind for f in sc.faults)})", file=sys.stderr, flush=True)
     n = max(totals["runs"], 1)
     totals["ok_share"] = round((totals["reached_target"] + totals["stopped_safely"]) / n, 4)
+    return totals
+
+
+def soak(runs: int, seed: int, progress: bool = True) -> tuple[dict[str, Any], list[dict]]:
+    """The soak in this process, one run after the other."""
+    rows = []
+    judged = []
+    t0 = time.perf_counter()
+    for k, sc in enumerate(draw(runs, seed)):
+        r = Simulation(sc, None, progress=False, auto_resume=True).run().report
+        row = soak_row(k, sc, r)
+        rows.append(row)
+        judged.append((row["outcome"], r))
+        if progress:
+            print(f"soak {k + 1}/{runs}: {sc.name} {row['outcome']} "
+                  f"({', '.join(f.kind for f in sc.faults)})", file=sys.stderr, flush=True)
+    totals = soak_totals(judged)
     totals["wall_time_s"] = round(time.perf_counter() - t0, 1)
     return totals, rows
-
-
-def run(args: argparse.Namespace) -> int:
-    if args.runs < 1:
-        print("ringclimb soak: --runs must be at least 1", file=sys.stderr)
-        return 2
-    totals, rows = soak(args.runs, args.seed, progress=not args.quiet)
-    text = json.dumps(totals, indent=2)
-    print(text)
-    if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "soak.json").write_text(text + "\n")
-        (out / "soak_runs.json").write_text(json.dumps(rows, indent=1) + "\n")
-    safe = totals["falls"] == totals["collisions"] == totals["invariant_violations"] == 0
-    return 0 if safe and totals["ok_share"] >= 0.99 else 1
-
-
-def register(sub: Any) -> None:
-    p = sub.add_parser("soak", help="randomised climbs with random faults: the safety soak",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--runs", type=int, default=20, help="number of runs (default 20)")
-    p.add_argument("--seed", type=int, default=1, help="seed of the draw (default 1)")
-    p.add_argument("--out", default=None, help="folder for soak.json and soak_runs.json")
-    p.add_argument("--quiet", action="store_true", help="no per-run progress lines")
-    p.set_defaults(func=run)
-
-
-BENCH_RUNS = 200
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m ringclimb.hil.sim.soak [--runs N] [--seed S] [--out DIR]`` (``make bench``:
-    N = 200)."""
-    parser = argparse.ArgumentParser(prog="python -m ringclimb.hil.sim.soak")
-    register(parser.add_subparsers(dest="cmd", required=True))
-    ns = parser.parse_args(["soak", "--runs", str(BENCH_RUNS), "--quiet", *(argv or [])])
-    return int(ns.func(ns))
-
-
-if __name__ == "__main__":
-    logging.basicConfig(level=logging.WARNING)
-    sys.exit(main(sys.argv[1:]))

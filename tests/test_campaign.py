@@ -5,7 +5,9 @@ local workers or to a Dask cluster."""
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
+import re
 import sys
 import time
 import tomllib
@@ -19,7 +21,7 @@ from ringclimb.cli import main as cli_main
 from ringclimb.hil.campaign.campaign import Campaign, run_campaign, without_execution
 from ringclimb.hil.campaign.execute import CampaignError, Job, LocalExecutor
 from ringclimb.hil.campaign.runs import scenario_toml
-from ringclimb.hil.campaign.soak import SoakCampaign
+from ringclimb.hil.campaign.soak import SoakCampaign, load_soak_spec
 from ringclimb.hil.campaign.spec import SpecError, load_spec
 from ringclimb.hil.campaign.store import RecordStore, json_field
 from ringclimb.hil.sim.scenario import list_scenarios, load_scenario, scenario_from_dict
@@ -276,6 +278,31 @@ def test_a_bad_sweep_spec_is_refused_with_its_table_key_and_reason(
     assert message in str(exc.value)
 
 
+def test_the_shipped_campaigns_load() -> None:
+    specs = sorted((TESTS.parent / "hil" / "campaigns").glob("*.toml"))
+    kinds = {}
+    for path in specs:
+        if "[soak]" in path.read_text():
+            kinds[path.name] = load_soak_spec(path).runs
+        else:
+            kinds[path.name] = load_spec(path).total
+    assert kinds["soak-20k.toml"] == 20_000
+    assert len(kinds) >= 2 and all(n > 0 for n in kinds.values())
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("[soak]\nruns = 0\n", "[soak] runs must be an integer ≥ 1, got 0"),
+    ("[soak]\nrun = 5\n", "[soak] unknown key 'run'; allowed keys: description, runs"),
+    ("[soak]\nbudget_s = 'long'\n", "[soak] budget_s must be a number > 0"),
+    ("[sweep]\nscenarios = []\n", "unknown table [sweep]; a soak spec has [soak] only"),
+])
+def test_a_bad_soak_spec_is_refused_with_its_table_key_and_reason(
+        tmp_path: Path, text: str, message: str) -> None:
+    (tmp_path / "soak.toml").write_text(text)
+    with pytest.raises(CampaignError, match=re.escape(message)):
+        load_soak_spec(tmp_path / "soak.toml")
+
+
 def test_the_command_refuses_a_bad_spec_in_one_line(tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:
     (tmp_path / "bad.toml").write_text("[sweep]\nscenarios = ['straight_tube']\n[robot]\n"
@@ -393,3 +420,30 @@ def test_a_sweep_gives_the_same_records_in_sequence_on_two_workers_and_on_a_dask
     for key in ("result", "reached_height_mm", "max_centring_error_mm", "intervals",
                 "sim_time_s", "returned_home_error_mm", "faults_injected", "checks"):
         assert report[key] == json_field(rec, key), key
+
+
+@pytest.mark.climb
+def test_ringclimb_soak_on_two_workers_records_every_run_and_sums_them_up(
+        tmp_path: Path, ringfw: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
+    out = tmp_path / "soak"
+    rc = cli_main(["soak", "--runs", "2", "--seed", "11", "--workers", "2", "--out", str(out),
+                   "--quiet"])
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == json.loads((out / "soak.json").read_text())
+    assert printed["runs"] == 2 and printed["errors"] == 0 and printed["faults_injected"] >= 2
+    assert rc == (0 if printed["ok_share"] >= 0.99 and printed["falls"] == 0 else 1)
+    records = RecordStore(out).read()
+    drawn = list(draw(2, 11))
+    assert [r["name"] for r in records] == [sc.name for sc in drawn]
+    assert [json_field(r, "faults") for r in records] == [
+        [dataclasses.asdict(f) for f in sc.faults] for sc in drawn]
+    assert all(r["outcome"] in ("reached", "stopped_safely", "unrecovered") for r in records)
+    summary = json.loads((out / "summary.json").read_text())
+    kinds = {f.kind for sc in drawn for f in sc.faults}
+    assert {v["value"] for v in summary["by"]["fault_kind"]} == kinds
+    assert "## By `scenario`" in (out / "summary.md").read_text()
+    worst = summary["worst_runs"][0]
+    assert worst["rerun"].endswith(" --auto-resume")
+    assert Path(worst["rerun"].split()[2]).exists()

@@ -4,4 +4,5 @@ bit reproducible.  :mod:`hil.sim.runner` is the bus and the clock (``SimBus``, `
 compiled from the DBC, :mod:`hil.sim.oracles` and :mod:`hil.sim.oracle_worker` recompute every
 firmware result in float64, :mod:`hil.sim.scenario` loads the scenarios (``hil/scenarios/``),
 :mod:`hil.sim.faults` injects faults, and :mod:`hil.sim.simulation` (``ringclimb sim``) and
-:mod:`hil.sim.soak` (``ringclimb soak``) run whole climbs."""
+:mod:`hil.sim.soak` (the safety soak's draw and verdicts; ``ringclimb soak`` is
+:mod:`hil.campaign.soak`) run whole climbs."""

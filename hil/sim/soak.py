@@ -104,7 +104,7 @@ def draw(runs: int, seed: int) -> Iterator[Scenario]:
 
 
 def soak_row(k: int, sc: Scenario, report: dict[str, Any]) -> dict[str, Any]:
-    """One run's line in ``soak_runs.json``."""
+    """One run's row (as :func:`soak` lists them)."""
     return {"run": k, "scenario": sc.name, "seed": sc.seed,
             "noise_mm": sc.sensors.noise_mm, "target_mm": sc.target_height_mm,
             "faults": [dataclasses.asdict(f) for f in sc.faults],

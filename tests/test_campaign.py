@@ -25,6 +25,7 @@ from ringclimb.hil.campaign.soak import SoakCampaign, load_soak_spec
 from ringclimb.hil.campaign.spec import SpecError, load_spec
 from ringclimb.hil.campaign.store import RecordStore, json_field
 from ringclimb.hil.sim.scenario import list_scenarios, load_scenario, scenario_from_dict
+from ringclimb.hil.sim.simulation import Simulation
 from ringclimb.hil.sim.soak import draw
 
 TESTS = Path(__file__).resolve().parent
@@ -410,12 +411,11 @@ def test_a_sweep_gives_the_same_records_in_sequence_on_two_workers_and_on_a_dask
     assert [without_execution(r) for r in on_dask] == base
     assert summary["runs"] == 4 and summary["errors"] == 0
     assert [v["value"] for v in summary["by"]["scenario"]] == ["faulty", "straight_tube"]
-    # the worst run, alone with `ringclimb sim`: the report the sweep recorded
+    # the worst run, alone as `ringclimb sim FILE` runs it: the report the sweep recorded
     worst = summary["worst_runs"][0]
     rerun = worst["rerun"].split()
     assert rerun[:2] == ["ringclimb", "sim"] and len(rerun) == 3
-    cli_main(["sim", rerun[2], "--out", str(tmp_path / "alone"), "--no-pin"])
-    report = json_field({"r": (tmp_path / "alone" / "report.json").read_text()}, "r")
+    report = Simulation(load_scenario(rerun[2]), None, progress=False).run().report
     rec = next(r for r in seq if r["run"] == worst["run"])
     for key in ("result", "reached_height_mm", "max_centring_error_mm", "intervals",
                 "sim_time_s", "returned_home_error_mm", "faults_injected", "checks"):

@@ -221,9 +221,12 @@ def run_campaign(c: Campaign, executor_factory: Callable[[], Executor], out: Pat
     if out is not None and not known:
         _write_definition(c, out)
     try:
-        return _run(c, executor, out, store, records, done, reruns, progress)
-    finally:
-        executor.close()
+        result = _run(c, executor, out, store, records, done, reruns, progress)
+    except BaseException:  # stopped (Ctrl-C) or failed: end the runs under way at once
+        executor.close(abort=True)
+        raise
+    executor.close()
+    return result
 
 
 def _run(c: Campaign, executor: Executor, out: Path | None, store: RecordStore | None,

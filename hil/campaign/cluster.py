@@ -209,7 +209,9 @@ class DaskExecutor(Executor):
                 "threads; " + (f"dashboard {link}" if link else
                                "no dashboard (bokeh, where the scheduler runs, serves one)"))
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
+        """Remove the plugin (its teardown ends the workers' hosts) and disconnect; the
+        client's tasks are then released (a run under way on a worker ends with its host)."""
         try:
             self.client.unregister_worker_plugin(PLUGIN)
         except Exception as exc:  # the cluster is gone: its workers ended their hosts

@@ -100,8 +100,8 @@ class Executor(ABC):
     def describe(self) -> str:
         """One line on where the runs go."""
 
-    def close(self) -> None:  # noqa: B027 - nothing to release by default
-        """Release the workers."""
+    def close(self, abort: bool = False) -> None:  # noqa: B027 - nothing to release by default
+        """Release the workers (``abort``: end the runs under way rather than wait)."""
 
 
 class LocalExecutor(Executor):
@@ -156,10 +156,10 @@ class LocalExecutor(Executor):
         n = self.workers
         return f"{n} local worker{'s' if n > 1 else ''} ({where})"
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
         self._pool.shutdown(wait=False, cancel_futures=True)
         for h in self._hosts:
-            h.close()
+            h.close(timeout_s=0.0 if abort else 10.0)
         if self._log is not None:
             self._log.close()
             self._log = None

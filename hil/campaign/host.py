@@ -143,6 +143,7 @@ class RunHost:
         self._stderr = stderr
         self._env = env
         self._proc: subprocess.Popen[bytes] | None = None
+        self._lock = threading.Lock()
         self.started = 0  # how many host processes this has started
 
     def start(self) -> None:
@@ -179,7 +180,7 @@ class RunHost:
             self._proc = None
             return Attempt(error=f"its run host did not take the task within "
                            f"{START_TIMEOUT_S:g} s")
-        except (pickle.UnpicklingError, EOFError) as exc:
+        except (pickle.UnpicklingError, EOFError, OSError, ValueError) as exc:
             return self._lost(proc, f"; its answer could not be read ({exc})")
         if started is None:
             return self._lost(proc, "")
@@ -190,7 +191,7 @@ class RunHost:
             self._end(proc)
             self._proc = None
             return Attempt(error=f"hung: no result within its time budget of {budget_s:g} s")
-        except (pickle.UnpicklingError, EOFError) as exc:
+        except (pickle.UnpicklingError, EOFError, OSError, ValueError) as exc:
             return self._lost(proc, f"; its answer could not be read ({exc})")
         if reply is None:
             return self._lost(proc, "")
@@ -207,12 +208,14 @@ class RunHost:
     def _end(self, proc: subprocess.Popen[bytes]) -> None:
         """Kill the host's whole process group (the host, its run's nodes and oracle process)
         while the host is not yet reaped, so the group's id is still its own; then reap it."""
-        with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-        for f in (proc.stdin, proc.stdout):
-            if f is not None:
-                f.close()
+        with self._lock:  # the campaign's thread may stop a host its worker thread waits on
+            if proc.returncode is None:  # not reaped: the group's id is still the host's
+                with contextlib.suppress(ProcessLookupError, PermissionError):
+                    os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+            for f in (proc.stdin, proc.stdout):
+                if f is not None:
+                    f.close()
 
     def close(self, timeout_s: float = 10.0) -> None:
         """Let the host finish (end of its input) and end what is left of its group."""

@@ -86,13 +86,13 @@ def _gone(pid: int) -> bool:
 def test_a_run_that_crashes_hangs_or_raises_is_tried_once_more_then_recorded_as_an_error(
         tmp_path: Path) -> None:
     tasks = ["echo", "flaky", "crash", "hang", "boom", "echo"]
-    records = run_campaign(Tasks(tasks, tmp_path, budget_s=1.5), lambda: local(2),
+    records = run_campaign(Tasks(tasks, tmp_path, budget_s=1.0), lambda: local(2),
                            tmp_path / "out", progress=False)
     assert [r["status"] for r in records] == ["ok", "ok", "error", "error", "error", "ok"]
     assert [r["attempts"] for r in records] == [1, 2, 2, 2, 2, 1]
     assert records[1]["value"] == 10  # the second try's answer
     assert records[2]["error"] == "its worker process died (exit code 3)"
-    assert records[3]["error"] == "hung: no result within its time budget of 1.5 s"
+    assert records[3]["error"] == "hung: no result within its time budget of 1 s"
     assert records[4]["error"].startswith("raised ValueError: boom in run 4 (at "
                                           "campaign_tasks.py:")
     assert records[4]["task"] == "boom"  # an error keeps the run's inputs
@@ -387,6 +387,7 @@ def test_a_sweep_gives_the_same_records_in_sequence_on_two_workers_and_on_a_dask
     from ringclimb.hil.campaign.sweep import sweep
 
     monkeypatch.setenv("RINGCLIMB_FW", str(ringfw))
+    monkeypatch.setenv("PYTHONPATH", host_env()["PYTHONPATH"])  # the workers' hosts: the tasks
     (tmp_path / "faulty.toml").write_text(FAULTY)
     (tmp_path / "s.toml").write_text(SWEEP)
     spec = load_spec(tmp_path / "s.toml")
@@ -398,6 +399,11 @@ def test_a_sweep_gives_the_same_records_in_sequence_on_two_workers_and_on_a_dask
                       scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as cluster:
         on_dask, summary = sweep(spec, DaskExecutor(cluster.scheduler_address),
                                  tmp_path / "dask", progress=False)
+        # a run that crashes or hangs on a worker: tried again, then an error; the worker goes on
+        scratch = tmp_path / "scratch"
+        scratch.mkdir()
+        tasks = run_campaign(Tasks(["crash", "hang", "echo"], scratch, budget_s=1.5),
+                             lambda: DaskExecutor(cluster.scheduler_address), progress=False)
     assert [r["status"] for r in seq] == ["ok"] * 4, [r["error"] for r in seq]
     assert [r["name"] for r in seq] == ["straight_tube-run00000", "straight_tube-run00001",
                                         "faulty-run00002", "faulty-run00003"]
@@ -410,6 +416,9 @@ def test_a_sweep_gives_the_same_records_in_sequence_on_two_workers_and_on_a_dask
     assert [without_execution(r) for r in two] == base
     assert [without_execution(r) for r in on_dask] == base
     assert summary["runs"] == 4 and summary["errors"] == 0
+    assert [(r["status"], r["attempts"]) for r in tasks] == [("error", 2), ("error", 2), ("ok", 1)]
+    assert tasks[0]["error"] == "its worker process died (exit code 3)"
+    assert tasks[1]["error"] == "hung: no result within its time budget of 1.5 s"
     assert [v["value"] for v in summary["by"]["scenario"]] == ["faulty", "straight_tube"]
     # the worst run, alone as `ringclimb sim FILE` runs it: the report the sweep recorded
     worst = summary["worst_runs"][0]

@@ -174,19 +174,24 @@ class DaskExecutor(Executor):
             done, _ = wait(handles, timeout=timeout_s, return_when="FIRST_COMPLETED")
         except TimeoutError:
             return []
+        except Exception as exc:  # the scheduler is gone
+            raise CampaignError(f"lost the Dask scheduler at {self.address} "
+                                f"({describe_exception(exc)}): the runs recorded so far stay; "
+                                "go on with --resume") from None
         out = []
         for f in done:
             if f.status == "finished":
                 attempt, worker, wall = f.result()
                 out.append(Done(f, attempt, worker, wall))
-                f.release()
-                continue
-            exc = f.exception()
-            if type(exc).__name__ == "KilledWorker":
-                reason = f"lost its worker ({exc})"
+            elif f.status == "cancelled":
+                out.append(Done(f, Attempt(error="cancelled on the cluster"), "", 0.0))
             else:
-                reason = f"failed on the cluster: {describe_exception(exc)}"
-            out.append(Done(f, Attempt(error=reason), "", 0.0))
+                exc = f.exception()
+                if type(exc).__name__ == "KilledWorker":
+                    reason = f"lost its worker ({exc})"
+                else:
+                    reason = f"failed on the cluster: {describe_exception(exc)}"
+                out.append(Done(f, Attempt(error=reason), "", 0.0))
             f.release()
         return out
 

@@ -69,15 +69,18 @@ OPTIONAL_REGISTRARS: tuple[str, ...] = (
     "ringclimb.host.seriallink:register",
     "ringclimb.host.doctor:register",
     "ringclimb.hil.sim.simulation:register",
-    "ringclimb.hil.sim.soak:register",
+    "ringclimb.hil.campaign.soak:register",
+    "ringclimb.hil.campaign.sweep:register",
 )
 
 #: the commands an optional registrar adds, for when its module needs an extra that is missing
 EXTRA_COMMANDS: dict[str, tuple[tuple[str, str], ...]] = {
     "ringclimb.hil.sim.simulation": (("sim", "run a scenario in the loop (plant + firmware "
                                              "nodes)"),),
-    "ringclimb.hil.sim.soak": (("soak", "randomised climbs with random faults: the safety "
-                                        "soak"),),
+    "ringclimb.hil.campaign.soak": (("soak", "randomised climbs with random faults: the "
+                                             "safety soak"),),
+    "ringclimb.hil.campaign.sweep": (("sweep", "parameter sweeps: scenarios x seeds x "
+                                               "values"),),
 }
 
 #: an example for each command's help (``prog`` of its parser → command line)
@@ -96,6 +99,7 @@ EXAMPLES: dict[str, str] = {
     "ringclimb home": "ringclimb home",
     "ringclimb estop": "ringclimb estop",
     "ringclimb resume": "ringclimb resume",
+    "ringclimb sweep": "ringclimb sweep hil/campaigns/centring-sweep.toml --out build/sweep",
     "ringclimb node": "ringclimb node --socketcan vcan0",
     "ringclimb console": "ringclimb console /dev/pts/3",
     "ringclimb doctor": "ringclimb doctor",

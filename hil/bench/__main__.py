@@ -18,8 +18,9 @@ BENCHES = {
     "target": "ringclimb.hil.target.bench",
     "climb": "ringclimb.hil.bench.climb",
     "sim": "ringclimb.hil.bench.sim",
-    "soak": "ringclimb.hil.sim.soak",
+    "soak": "ringclimb.hil.campaign.soak",
     "hardening": "ringclimb.hil.bench.hardening",
+    "campaign": "ringclimb.hil.bench.campaign",
 }
 
 

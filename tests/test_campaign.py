@@ -24,6 +24,7 @@ from ringclimb.hil.campaign.runs import scenario_toml
 from ringclimb.hil.campaign.soak import SoakCampaign, load_soak_spec
 from ringclimb.hil.campaign.spec import SpecError, load_spec
 from ringclimb.hil.campaign.store import RecordStore, json_field
+from ringclimb.hil.sim.faults import FAULT_KINDS
 from ringclimb.hil.sim.scenario import list_scenarios, load_scenario, scenario_from_dict
 from ringclimb.hil.sim.simulation import Simulation
 from ringclimb.hil.sim.soak import draw
@@ -175,8 +176,13 @@ def test_a_runs_scenario_file_loads_as_the_scenario_the_campaign_ran() -> None:
     assert any(sc.faults for sc in scenarios) and any(sc.control.firmware for sc in scenarios)
     for sc in scenarios:
         back = scenario_from_dict(tomllib.loads(scenario_toml(sc, "a header\nline two")))
-        assert dataclasses.replace(back, path=None) == dataclasses.replace(sc, path=None), \
-            sc.name
+        # a drawn fault carries every key; its kind reads only its own (the rest stay default)
+        faults = tuple(dataclasses.replace(f, **{
+            k.name: getattr(b, k.name) for k in dataclasses.fields(f)
+            if k.init and k.name not in FAULT_KINDS[f.kind].allowed_keys})
+            for f, b in zip(sc.faults, back.faults, strict=True))
+        assert dataclasses.replace(back, path=None) == dataclasses.replace(
+            sc, path=None, faults=faults), sc.name
 
 
 def test_the_soaks_runs_are_the_same_whichever_are_run() -> None:

@@ -256,7 +256,7 @@ def test_command_ack_and_refusal(rig: Rig) -> None:
     assert err.value.ack.result is AckResult.REFUSED_STATE
     ack = rig.link.command(1, "descend", 5, check=False)
     assert ack.result is AckResult.REFUSED_STATE
-    with pytest.raises(CommandRefusedError, match="NOT_MASTER"):
+    with pytest.raises(CommandRefusedError, match="not the gait master"):
         rig.link.command(2, Command.CLIMB, 10)
     assert rig.link.stop().ok
     acks = rig.link.command_all(Command.RESUME, check=False)  # node 2 was never stopped
@@ -468,14 +468,16 @@ def test_cli_status_commands_params(rig: Rig, capsys: pytest.CaptureFixture[str]
     assert cli.main(["climb", "50", *hub]) == 0
     assert "node 1: CLIMB OK, state MOVING" in capsys.readouterr().out
     assert cli.main(["climb", "50", *hub]) == 1
-    assert "REFUSED_STATE" in capsys.readouterr().err
+    assert "not allowed in state" in capsys.readouterr().err
     assert cli.main(["stop", *hub]) == 0
     out = capsys.readouterr().out
     assert "node 1: STOP OK" in out and "node 2: STOP OK" in out
     assert cli.main(["param", "get", "step_um", *hub]) == 0
     assert "step_um = 30000" in capsys.readouterr().out
-    assert cli.main(["param", "set", "step_um", "99999", *hub]) == 1
-    assert "OUT_OF_RANGE" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as refused:  # checked before anything is sent
+        cli.main(["param", "set", "step_um", "99999", *hub])
+    assert refused.value.code == 2
+    assert "out of range: 5000..60000 um" in capsys.readouterr().err
     assert cli.main(["param", "list", "--node", "2", *hub]) == 0
     assert "centring_beam = 1  (id 9)" in capsys.readouterr().out
     rig.nodes[2].mute = True

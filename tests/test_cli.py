@@ -115,6 +115,9 @@ BAD_ARGUMENTS = [
     (["sim", "--fw", "/nonexistent"], "/nonexistent does not exist"),
     (["soak", "--runs", "0"], "runs must be positive, not 0"),
     (["soak", "--out", "/etc/passwd/y"], "cannot create folder /etc/passwd/y"),
+    (["sweep"], "the following arguments are required: SPEC.toml, --out"),
+    (["sweep", "hil/campaigns/centring-sweep.toml", "--out", "/etc/passwd/y"],
+     "cannot create folder /etc/passwd/y"),
     (["fly"], "invalid choice: 'fly'"),
     ([], "the following arguments are required: COMMAND"),
 ]

@@ -292,16 +292,17 @@ def _edited_dbc(tmp_path: Path, old: str, new: str, count: int = -1) -> Path:
 
 
 def test_check_catches_a_changed_value_table(tmp_path: Path) -> None:
-    dbc = _edited_dbc(tmp_path, 'Code 21 "POSE_UNKNOWN"', 'Code 22 "NEW_FAULT" 21 "POSE_UNKNOWN"')
+    dbc = _edited_dbc(tmp_path, 'Code 23 "DUPLICATE_NODE"',
+                      'Code 24 "NEW_FAULT" 23 "DUPLICATE_NODE"')
     dbc.write_text(dbc.read_text(encoding="utf-8").replace(
-        "SG_ Code : 8|8@1+ (1,0) [0|21]", "SG_ Code : 8|8@1+ (1,0) [0|22]"), encoding="utf-8")
+        "SG_ Code : 8|8@1+ (1,0) [0|23]", "SG_ Code : 8|8@1+ (1,0) [0|24]"), encoding="utf-8")
     stale = gen.stale(ROOT, dbc)
     assert {f"{gen.GEN_DIR}/rc_proto_enums.h", "protocol/enums.py",
             f"{gen.GEN_DIR}/ringclimb.h"} <= set(stale)
     assert gen.main(["--check", "--dbc", str(dbc)]) == 1
     files = gen.render(dbc)
-    assert "RC_FC_NEW_FAULT = 22," in files[f"{gen.GEN_DIR}/rc_proto_enums.h"]
-    assert "    NEW_FAULT = 22\n" in files["protocol/enums.py"]
+    assert "RC_FC_NEW_FAULT = 24," in files[f"{gen.GEN_DIR}/rc_proto_enums.h"]
+    assert "    NEW_FAULT = 24\n" in files["protocol/enums.py"]
 
 
 def test_check_catches_a_changed_fault_bit(tmp_path: Path) -> None:
@@ -321,7 +322,8 @@ def test_check_catches_a_changed_parameter(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(("old", "new", "count", "error"), [
     # one node's copy of a table edited, not the other's
-    ('VAL_ 82 Code 21 "POSE_UNKNOWN"', 'VAL_ 82 Code 21 "POSE_LOST"', 1, "differs from"),
+    ('VAL_ 82 Code 23 "DUPLICATE_NODE"', 'VAL_ 82 Code 23 "DUPLICATE_NODE_LOST"', 1,
+     "differs from"),
     # a new value table that no enum names
     ('VAL_ 16 Target', 'VAL_ 161 Travel_um 0 "ZERO" ;\nVAL_ 16 Target', 1, "without names"),
     # a fault bit list that skips back

@@ -848,7 +848,7 @@ bool ringclimb_fault_report_n1_active_is_in_range(uint8_t value)
 
 bool ringclimb_fault_report_n1_code_is_in_range(uint8_t value)
 {
-    return (value <= 21u);
+    return (value <= 23u);
 }
 
 bool ringclimb_fault_report_n1_count_is_in_range(uint16_t value)
@@ -938,7 +938,7 @@ bool ringclimb_fault_report_n2_active_is_in_range(uint8_t value)
 
 bool ringclimb_fault_report_n2_code_is_in_range(uint8_t value)
 {
-    return (value <= 21u);
+    return (value <= 23u);
 }
 
 bool ringclimb_fault_report_n2_count_is_in_range(uint16_t value)

@@ -1265,7 +1265,7 @@ struct ringclimb_fault_report_n1_t {
     /**
      * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error). PARAM_FALLBACK (an event, Active = 0): at boot one bank was bad or unreadable and the node runs on the other bank's set; Detail = bank 0 status + 256 * bank 1 status + 65536 * the bank in use. PARAM_STORE (an event, Active = 0, at boot): the store can be read but not written (read-only, or a file of the wrong size), so parameter changes cannot be stored; Detail as PARAM_LOST. DUPLICATE_NODE (Active = 1 while seen, 0 once none for 2 s): frames carrying this node's identity came from another sender (two nodes with the same number on the bus); Detail = the CAN id, Count = such frames seen, saturating.
      *
-     * Range: 0..21 (0..21 -)
+     * Range: 0..23 (0..23 -)
      * Scale: 1
      * Offset: 0
      */
@@ -1319,7 +1319,7 @@ struct ringclimb_fault_report_n2_t {
     /**
      * Fault code. PARAM_LOST: no valid parameter set in non-volatile storage at boot, the node runs on defaults and refuses motion until RESUME; Detail = bank 0 status + 256 * bank 1 status (0 valid, 1 blank, 2 bad, 3 read error). PARAM_FALLBACK (an event, Active = 0): at boot one bank was bad or unreadable and the node runs on the other bank's set; Detail = bank 0 status + 256 * bank 1 status + 65536 * the bank in use. PARAM_STORE (an event, Active = 0, at boot): the store can be read but not written (read-only, or a file of the wrong size), so parameter changes cannot be stored; Detail as PARAM_LOST. DUPLICATE_NODE (Active = 1 while seen, 0 once none for 2 s): frames carrying this node's identity came from another sender (two nodes with the same number on the bus); Detail = the CAN id, Count = such frames seen, saturating.
      *
-     * Range: 0..21 (0..21 -)
+     * Range: 0..23 (0..23 -)
      * Scale: 1
      * Offset: 0
      */

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ringclimb.hil.sim.faults import FAULT_KINDS
 from ringclimb.hil.sim.scenario import Scenario
 from ringclimb.hil.sim.simulation import Simulation
 
@@ -60,6 +61,12 @@ def _plain(v: Any) -> Any:
     if isinstance(v, Path):
         return str(v)
     return v
+
+
+def _fault_table(f: Any) -> dict[str, Any]:
+    """A ``[[faults]]`` table: the keys its kind takes (a drawn fault carries every key)."""
+    allowed = FAULT_KINDS[f.kind].allowed_keys
+    return {k: v for k, v in _table(f, keep=("kind",)).items() if k in allowed}
 
 
 def _table(obj: Any, keep: tuple[str, ...] = ()) -> dict[str, Any]:
@@ -107,7 +114,7 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
         out["control"] = control
     out["commands"] = [_table(c, keep=("command",)) for c in sc.commands]
     if sc.faults:
-        out["faults"] = [_table(f, keep=("kind",)) for f in sc.faults]
+        out["faults"] = [_fault_table(f) for f in sc.faults]
     expect = _table(sc.expect)
     if expect:
         out["expect"] = expect

@@ -104,14 +104,14 @@ def test_status_param_and_motion_from_the_cli(
     assert out.returncode == 0, out.stderr
     out = setup.cli("param", "get", "--node", "2", "step_um")
     assert out.returncode == 0 and "41000" in out.stdout, out
-    out = setup.cli("param", "set", "--node", "2", "step_um", "1")
-    assert out.returncode == 1 and "OUT_OF_RANGE" in out.stderr, out
+    out = setup.cli("param", "set", "--node", "2", "step_um", "1")  # refused before sending
+    assert out.returncode == 2 and "out of range: 5000..60000 um" in out.stderr, out
     out = setup.cli("climb", "300")
     assert out.returncode == 0, out.stderr
     # without a plant ring A never reports open after its release: the gait faults within the
     # clamp timeout, so a second climb finds it busy or faulted
     out = setup.cli("climb", "300")
-    assert out.returncode == 1 and ("BUSY" in out.stderr or "FAULT_ACTIVE" in out.stderr), out
+    assert out.returncode == 1 and ("busy" in out.stderr or "a fault is active" in out.stderr), out
     deadline = time.monotonic() + 10.0
     while "node 1, state FAULT" not in (out := setup.cli("status")).stdout:
         assert time.monotonic() < deadline, out.stdout
